@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+# C is required: VTK's MPI link interface needs FindMPI's C support (deps.md, pitfall 1).
+project(fragkit VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FRAGKIT_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(FRAGKIT_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(FRAGKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FRAGKIT_VALIDATE "Enable expensive FRAGKIT_VALIDATE checks" OFF)
+# -ffp-contract=off keeps g++ from fusing a*b+c into FMA differently in different inlining
+# contexts, so results do not depend on how a function happens to be inlined (Box2D does the same).
+option(FRAGKIT_DETERMINISTIC "Disable floating-point contraction" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(fragkit_warnings INTERFACE)
+target_compile_options(fragkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                       -Wno-unknown-pragmas)
+
+add_library(fragkit_options INTERFACE)
+if(FRAGKIT_DETERMINISTIC)
+  target_compile_options(fragkit_options INTERFACE -ffp-contract=off)
+endif()
+if(FRAGKIT_VALIDATE)
+  target_compile_definitions(fragkit_options INTERFACE FRAGKIT_VALIDATE=1)
+endif()
+if(FRAGKIT_SANITIZE)
+  target_compile_options(fragkit_options INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(fragkit_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(solver)
+add_subdirectory(apps)
+
+if(FRAGKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FRAGKIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

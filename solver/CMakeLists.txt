@@ -1,0 +1,13 @@
+add_library(fragkit_solver STATIC
+  bonds.cpp
+  neighbors.cpp
+  particles.cpp
+  simulation.cpp
+  step.cpp
+  walls.cpp
+)
+add_library(fragkit::solver ALIAS fragkit_solver)
+target_include_directories(fragkit_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fragkit_solver
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fragkit_options
+  PRIVATE fragkit_warnings)

@@ -1,0 +1,109 @@
+// The linear parallel bond of Potyondy & Cundall (2004), "A bonded-particle model for rock",
+// Int. J. Rock Mech. Min. Sci. 41:1329-1364, eqs. 5-12, in the form of PFC 5's "linearpbond":
+//   Rb = lambda min(R1, R2), A = pi Rb^2, I = pi Rb^4 / 4, J = pi Rb^4 / 2,
+//   kn_b = E-bar / L, ks_b = kn_b / kappa-bar (stiffness per unit area, L = R1 + R2),
+//   Fn += kn_b A dUn (tension positive), Fs -= ks_b A dUs, Mt -= ks_b J dTheta_t,
+//   Mb -= kn_b I dTheta_b,
+//   sigma = Fn/A + beta |Mb| Rb / I,  tau = |Fs|/A + beta |Mt| Rb / J,
+//   tensile failure if sigma >= sigma_c, else shear failure if tau >= c - sigma_n tan(phi),
+//   with sigma_n = Fn/A capped at sigma_c.
+// The force of the bond on ball 2 is -Fn n + Fs, its moment on ball 2 is Mt n + Mb.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "kinematics.h"
+
+namespace fragkit {
+
+enum class BondState : std::uint8_t { Intact = 0, BrokenTensile = 1, BrokenShear = 2 };
+
+struct ParallelBond {
+    static constexpr std::string_view name = "linearpbond";
+
+    struct Params {
+        double effective_modulus = 0.14e9;  ///< E-bar [Pa]
+        double stiffness_ratio = 1.0;       ///< kappa-bar = kn_b / ks_b [-]
+        double tensile_strength = 1.3e6;    ///< sigma_c [Pa]
+        double cohesion = 7.0e6;            ///< c [Pa]
+        double friction_angle = 0.0;        ///< phi [rad]
+        double radius_multiplier = 1.0;     ///< lambda [-]
+        double moment_factor = 1.0;         ///< beta [-]
+    };
+
+    /// Geometry and stiffness of one bond's cross-section.
+    struct Section {
+        double rb;       ///< bond radius [m]
+        double area;     ///< A [m^2]
+        double inertia;  ///< I [m^4]
+        double polar;    ///< J [m^4]
+        double kn;       ///< normal stiffness per unit area [Pa/m]
+        double ks;       ///< shear stiffness per unit area [Pa/m]
+    };
+
+    static Section section(const Params& p, double r_min, double length) {
+        const double rb = p.radius_multiplier * r_min;
+        const double rb2 = rb * rb;
+        const double kn = p.effective_modulus / length;
+        return {rb, kPi * rb2, 0.25 * kPi * rb2 * rb2, 0.5 * kPi * rb2 * rb2, kn,
+                kn / p.stiffness_ratio};
+    }
+
+    /// Forces and moments the bond carries, acting on ball 2.
+    struct State {
+        double fn;  ///< normal force, tension positive [N]
+        Vec3 fs;    ///< shear force [N]
+        double mt;  ///< twisting moment about n [N m]
+        Vec3 mb;    ///< bending moment [N m]
+    };
+
+    /// Incremental elastic update over one step (P&C 2004 eqs. 8-9).
+    static void update(const PairKinematics& k, const Section& s, State& io) {
+        rotate_into_plane(k.n, io.fs);
+        rotate_into_plane(k.n, io.mb);
+        io.fn += s.kn * s.area * k.dun;
+        io.fs -= (s.ks * s.area) * k.dus;
+        io.mt -= s.ks * s.polar * k.dtheta_t;
+        io.mb -= (s.kn * s.inertia) * k.dtheta_b;
+    }
+
+    struct Stress {
+        double sigma;           ///< peak normal stress at the bond's edge, tension + [Pa]
+        double tau;             ///< peak shear stress at the bond's edge [Pa]
+        double shear_strength;  ///< tau_c = c - sigma_n tan(phi) [Pa]
+    };
+
+    /// Peak stresses (P&C 2004 eq. 12) and the shear strength they are tested against.
+    /// `tan_phi` is tan(friction_angle), precomputed by the caller.
+    static Stress stress(const State& st, const Section& s, const Params& p, double tan_phi) {
+        const double sigma_n = st.fn / s.area;
+        const double sigma = sigma_n + p.moment_factor * st.mb.norm() * s.rb / s.inertia;
+        const double tau =
+            st.fs.norm() / s.area + p.moment_factor * std::abs(st.mt) * s.rb / s.polar;
+        const double sigma_cap = std::min(sigma_n, p.tensile_strength);
+        return {sigma, tau, p.cohesion - sigma_cap * tan_phi};
+    }
+
+    /// Tension is tested first, then shear (physics.md).
+    static BondState failure(const Stress& st, const Params& p) {
+        if (st.sigma >= p.tensile_strength) return BondState::BrokenTensile;
+        if (st.tau >= st.shear_strength) return BondState::BrokenShear;
+        return BondState::Intact;
+    }
+
+    /// >= 1 means broken (LAMMPS "breaking" convention), for reporting how close a bond is.
+    static double failure_ratio(const Stress& st, const Params& p) {
+        return std::max(st.sigma / p.tensile_strength, st.tau / st.shear_strength);
+    }
+
+    /// Elastic energy stored in the bond [J].
+    static double energy(const State& st, const Section& s) {
+        return 0.5 * st.fn * st.fn / (s.kn * s.area) +
+               0.5 * st.fs.squaredNorm() / (s.ks * s.area) +
+               0.5 * st.mt * st.mt / (s.ks * s.polar) +
+               0.5 * st.mb.squaredNorm() / (s.kn * s.inertia);
+    }
+};
+
+}  // namespace fragkit

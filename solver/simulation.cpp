@@ -1,0 +1,275 @@
+// Set-up, neighbour lists, the time-step estimate and diagnostics. The step itself is in
+// step.cpp.
+#include "simulation.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "neighbors.h"
+
+namespace fragkit {
+
+void Incidence::build(int n_balls, const std::vector<int>& i, const std::vector<int>& j,
+                      const std::vector<BondState>* state) {
+    const int np = static_cast<int>(i.size());
+    auto keep = [&](int p) { return !state || (*state)[p] == BondState::Intact; };
+    start.assign(n_balls + 1, 0);
+    for (int p = 0; p < np; ++p) {
+        if (!keep(p)) continue;
+        ++start[i[p] + 1];
+        ++start[j[p] + 1];
+    }
+    for (int b = 0; b < n_balls; ++b) start[b + 1] += start[b];
+    entry.resize(start[n_balls]);
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int p = 0; p < np; ++p) {  // pair order, so each ball's list is sorted by pair
+        if (!keep(p)) continue;
+        entry[fill[i[p]]++] = 2 * p;
+        entry[fill[j[p]]++] = 2 * p + 1;
+    }
+}
+
+Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> wall_defs,
+                       Material material_in, SolverParams params_in)
+    : balls(std::move(balls_in)),
+      bonds(std::move(bonds_in)),
+      material(material_in),
+      params(params_in) {
+    for (WallDef& d : wall_defs) walls.push_back(Wall{std::move(d)});
+    skin_ = params.skin > 0 ? params.skin
+                            : (balls.size() > 0 ? 0.2 * balls.radius.maxCoeff() : 1e-4);
+    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    bond_inc_.build(balls.size(), bonds.i, bonds.j, &bonds.state);
+    refresh();
+}
+
+void Simulation::refresh() {
+    rebuild_neighbours();
+    update_timestep();
+}
+
+bool Simulation::needs_rebuild() const {
+    const double half2 = 0.25 * skin_ * skin_;
+    if (max_ball_move2_ > half2) return true;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        if ((walls[w].displacement - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
+    return false;
+}
+
+void Simulation::rebuild_neighbours() {
+    ++rebuilds_;
+    // Ball-ball candidates: every pair within the skin. Both lists are sorted by (i, j), so
+    // one merge carries each surviving contact's shear history over.
+    std::vector<std::pair<int, int>> pairs;
+    find_pairs(balls, skin_, pairs);
+    ContactPairs next;
+    const int np = static_cast<int>(pairs.size());
+    next.i.resize(np);
+    next.j.resize(np);
+    next.fn.assign(np, 0.0);
+    next.fs.setZero(3, np);
+    for (int p = 0, q = 0; p < np; ++p) {
+        next.i[p] = pairs[p].first;
+        next.j[p] = pairs[p].second;
+        while (q < contacts.size() &&
+               std::make_pair(contacts.i[q], contacts.j[q]) < pairs[p])
+            ++q;
+        if (q < contacts.size() && contacts.i[q] == pairs[p].first &&
+            contacts.j[q] == pairs[p].second) {
+            next.fs.col(p) = contacts.fs.col(q);
+            next.fn[p] = contacts.fn[q];
+        }
+    }
+    contacts = std::move(next);
+    contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    contact_inc_.build(balls.size(), contacts.i, contacts.j);
+
+    // Ball-wall candidates, sorted by (wall, ball), merged the same way.
+    WallContacts wnext;
+    for (int w = 0; w < static_cast<int>(walls.size()); ++w)
+        for (int b = 0; b < balls.size(); ++b)
+            if (wall_proximity(walls[w], balls.x.col(b)).distance - balls.radius[b] <= skin_) {
+                wnext.wall.push_back(w);
+                wnext.ball.push_back(b);
+            }
+    const int nw = wnext.size();
+    wnext.fs.setZero(3, nw);
+    wnext.fn.assign(nw, 0.0);
+    for (int p = 0, q = 0; p < nw; ++p) {
+        const auto key = std::make_pair(wnext.wall[p], wnext.ball[p]);
+        while (q < wall_contacts.size() &&
+               std::make_pair(wall_contacts.wall[q], wall_contacts.ball[q]) < key)
+            ++q;
+        if (q < wall_contacts.size() && wall_contacts.wall[q] == key.first &&
+            wall_contacts.ball[q] == key.second) {
+            wnext.fs.col(p) = wall_contacts.fs.col(q);
+            wnext.fn[p] = wall_contacts.fn[q];
+        }
+    }
+    wall_contacts = std::move(wnext);
+
+    x_at_rebuild_ = balls.x;
+    wall_disp_at_rebuild_.clear();
+    for (const Wall& w : walls) wall_disp_at_rebuild_.push_back(w.displacement);
+    max_ball_move2_ = 0.0;
+}
+
+void Simulation::update_timestep() {
+    critical_dt_ = estimate_critical_dt(balls, bonds, contacts, wall_contacts, walls, material);
+    dt_ = params.dt > 0 ? params.dt : params.safety_factor * critical_dt_;
+}
+
+double estimate_critical_dt(const Particles& balls, const Bonds& bonds,
+                            const ContactPairs& contacts, const WallContacts& wall_contacts,
+                            const std::vector<Wall>& walls, const Material& material) {
+    (void)walls;
+    const int n = balls.size();
+    // physics.md, "Time step": k_tran sums max(kn, ks) of the linear part and
+    // max(kn_b A, ks_b A) of the bond over a ball's contacts; k_rot sums, per contact, the
+    // shear stiffness acting at the lever arm R (ks R^2 and ks_b A R^2: a spin theta shears
+    // the contact by R theta) plus the larger of the bond's bending and twisting stiffnesses.
+    // Every candidate within the skin counts, so contacts that form before the next rebuild
+    // are covered.
+    std::vector<double> k_tran(n, 0.0), k_rot(n, 0.0);
+    auto add_contact = [&](int b, double kn, double ks, double arm) {
+        k_tran[b] += std::max(kn, ks);
+        k_rot[b] += ks * arm * arm;
+    };
+    for (int c = 0; c < contacts.size(); ++c) {
+        const int i = contacts.i[c], j = contacts.j[c];
+        const double ri = balls.radius[i], rj = balls.radius[j];
+        const auto s = LinearContact::stiffness(material.contact, std::min(ri, rj), ri + rj);
+        add_contact(i, s.kn, s.ks, ri);
+        add_contact(j, s.kn, s.ks, rj);
+    }
+    for (int c = 0; c < wall_contacts.size(); ++c) {
+        const int b = wall_contacts.ball[c];
+        const double r = balls.radius[b];
+        const auto s = LinearContact::stiffness(material.wall_contact, r, r);
+        add_contact(b, s.kn, s.ks, r);
+    }
+    for (int k = 0; k < bonds.size(); ++k) {
+        if (bonds.state[k] != BondState::Intact) continue;
+        const int i = bonds.i[k], j = bonds.j[k];
+        const double ri = balls.radius[i], rj = balls.radius[j];
+        const auto s = ParallelBond::section(material.bond, std::min(ri, rj), ri + rj);
+        const double moment = std::max(s.kn * s.inertia, s.ks * s.polar);
+        for (auto [b, r] : {std::pair{i, ri}, std::pair{j, rj}}) {
+            k_tran[b] += std::max(s.kn, s.ks) * s.area;
+            k_rot[b] += s.ks * s.area * r * r + moment;
+        }
+    }
+    double dt = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < n; ++b) {
+        if (balls.fixed[b]) continue;
+        const double m = 1.0 / balls.inv_mass[b], inertia = 1.0 / balls.inv_inertia[b];
+        double kt = k_tran[b], kr = k_rot[b];
+        if (kt == 0.0) {
+            // An isolated ball: assume one contact with an equal ball, the stiffest it can
+            // meet before the next neighbour rebuild.
+            const double r = balls.radius[b];
+            const auto s = LinearContact::stiffness(material.contact, r, 2 * r);
+            kt = std::max(s.kn, s.ks);
+            kr = s.ks * r * r;
+        }
+        dt = std::min({dt, std::sqrt(m / kt), std::sqrt(inertia / kr)});
+    }
+    if (!std::isfinite(dt)) {
+        // Every ball's motion is prescribed: no dynamics limits dt, but keep it on the scale
+        // of the stiffest pair so prescribed motions are resolved.
+        for (int b = 0; b < n; ++b) {
+            const double r = balls.radius[b];
+            const auto s = LinearContact::stiffness(material.contact, r, 2 * r);
+            dt = std::min(dt, std::sqrt(balls.mass[b] / s.kn));
+        }
+    }
+    return dt;
+}
+
+double Simulation::kinetic_energy() const {
+    double e = 0.0;
+    for (int b = 0; b < balls.size(); ++b)
+        e += 0.5 * (balls.mass[b] * balls.v.col(b).squaredNorm() +
+                    balls.inertia[b] * balls.w.col(b).squaredNorm());
+    return e;
+}
+
+double Simulation::elastic_energy() const {
+    double e = 0.0;
+    for (int k = 0; k < bonds.size(); ++k) {
+        if (bonds.state[k] != BondState::Intact) continue;
+        const double ri = balls.radius[bonds.i[k]], rj = balls.radius[bonds.j[k]];
+        e += ParallelBond::energy(bonds.load(k),
+                                  ParallelBond::section(material.bond, std::min(ri, rj), ri + rj));
+    }
+    for (int c = 0; c < contacts.size(); ++c) {
+        if (contacts.fn[c] == 0.0) continue;
+        const double ri = balls.radius[contacts.i[c]], rj = balls.radius[contacts.j[c]];
+        e += LinearContact::energy(
+            contacts.fn[c], contacts.fs.col(c),
+            LinearContact::stiffness(material.contact, std::min(ri, rj), ri + rj));
+    }
+    for (int c = 0; c < wall_contacts.size(); ++c) {
+        if (wall_contacts.fn[c] == 0.0) continue;
+        const double r = balls.radius[wall_contacts.ball[c]];
+        e += LinearContact::energy(wall_contacts.fn[c], wall_contacts.fs.col(c),
+                                   LinearContact::stiffness(material.wall_contact, r, r));
+    }
+    return e;
+}
+
+int Simulation::active_contacts() const {
+    return static_cast<int>(std::count_if(contacts.fn.begin(), contacts.fn.end(),
+                                          [](double f) { return f > 0.0; }));
+}
+
+double Simulation::unbalanced_force_ratio() const {
+    double net = 0.0;
+    int movable = 0;
+    for (int b = 0; b < balls.size(); ++b) {
+        if (balls.fixed[b]) continue;
+        net += balls.f.col(b).norm();
+        ++movable;
+    }
+    double contact = 0.0;
+    int count = 0;
+    for (int k = 0; k < bonds.size(); ++k) {
+        if (bonds.state[k] != BondState::Intact) continue;
+        contact += bond_load_[k].f_j.norm();
+        ++count;
+    }
+    for (int c = 0; c < contacts.size(); ++c) {
+        if (contacts.fn[c] == 0.0) continue;
+        contact += contact_load_[c].f_j.norm();
+        ++count;
+    }
+    for (int c = 0; c < wall_contacts.size(); ++c) {
+        if (wall_contacts.fn[c] == 0.0) continue;
+        contact += std::hypot(wall_contacts.fn[c], wall_contacts.fs.col(c).norm());
+        ++count;
+    }
+    if (movable == 0 || count == 0 || contact == 0.0) return 0.0;
+    return (net / movable) / (contact / count);
+}
+
+std::uint64_t Simulation::state_hash() const {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](const void* data, std::size_t bytes) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
+    };
+    auto mix_matrix = [&](const Eigen::Matrix3Xd& m) { mix(m.data(), sizeof(double) * m.size()); };
+    mix_matrix(balls.x);
+    mix_matrix(balls.v);
+    mix_matrix(balls.w);
+    mix(bonds.fn.data(), sizeof(double) * bonds.fn.size());
+    mix(bonds.mt.data(), sizeof(double) * bonds.mt.size());
+    mix_matrix(bonds.fs);
+    mix_matrix(bonds.mb);
+    mix(bonds.state.data(), bonds.state.size());
+    mix(&step, sizeof step);
+    return h;
+}
+
+}  // namespace fragkit

@@ -1,0 +1,155 @@
+// The bonded-particle world: balls, bonds, contacts and walls, advanced by a time loop of
+// named stages (step.cpp). Parameters a user sets (Material, SolverParams) are kept apart
+// from runtime state.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "bonds.h"
+#include "events.h"
+#include "particles.h"
+#include "walls.h"
+
+namespace fragkit {
+
+struct Material {
+    LinearContact::Params contact;       ///< ball-ball linear part
+    LinearContact::Params wall_contact;  ///< ball-wall contacts
+    ParallelBond::Params bond;
+};
+
+struct SolverParams {
+    double damping = 0.7;        ///< local non-viscous damping alpha [-] (physics.md)
+    double safety_factor = 0.8;  ///< dt = safety_factor * critical estimate [-]
+    double dt = 0.0;             ///< requested time step [s]; 0 = automatic
+    double skin = 0.0;           ///< Verlet skin [m]; 0 = 0.1 of the largest ball diameter
+    Vec3 gravity{0, 0, 0};       ///< [m/s^2]
+    /// Let a requested dt exceed the stability estimate. Only for tests that show the
+    /// estimate is not arbitrarily small; a run never sets it.
+    bool allow_unstable_dt = false;
+};
+
+/// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.
+enum StepStatus : std::uint32_t {
+    kStepOk = 0,
+    /// A position, velocity or force became NaN or infinite. Usually dt is too large for the
+    /// stiffnesses, or the initial overlaps are far too large: lower dt (safety_factor) or
+    /// rebuild the packing with smaller overlaps.
+    kStepNonFinite = 1u << 0,
+    /// The requested dt exceeds the critical time step estimated for the current contacts:
+    /// lower `dt`, or leave it 0 for the automatic one.
+    kStepTimestepTooLarge = 1u << 1,
+};
+
+/// Ball-ball contact candidates: every pair within the Verlet skin, sorted by (i, j), with the
+/// shear force each keeps between steps.
+struct ContactPairs {
+    std::vector<int> i, j;
+    Eigen::Matrix3Xd fs;     ///< shear force on ball j [N]
+    std::vector<double> fn;  ///< normal force at t, compression positive [N]
+    int size() const { return static_cast<int>(i.size()); }
+};
+
+/// Ball-wall contact candidates, sorted by (wall, ball).
+struct WallContacts {
+    std::vector<int> wall, ball;
+    Eigen::Matrix3Xd fs;     ///< shear force on the ball [N]
+    std::vector<double> fn;  ///< normal force at t [N]
+    int size() const { return static_cast<int>(ball.size()); }
+};
+
+/// Forces a pair puts on its two balls, written by the pair kernels and summed per ball in a
+/// fixed order, so the result does not depend on the number of threads.
+struct PairLoad {
+    Vec3 f_j;  ///< force on ball j; ball i gets -f_j [N]
+    Vec3 t_i;  ///< torque on ball i [N m]
+    Vec3 t_j;  ///< torque on ball j [N m]
+};
+
+/// Compressed incidence lists: for each ball, the pairs it belongs to (entry = 2*pair + side,
+/// side 0 = ball i, 1 = ball j).
+struct Incidence {
+    std::vector<int> start, entry;
+    /// Pairs whose `state` (when given) is not Intact are left out.
+    void build(int n_balls, const std::vector<int>& i, const std::vector<int>& j,
+               const std::vector<BondState>* state = nullptr);
+};
+
+struct StageTimes {
+    static constexpr int kCount = 6;
+    static constexpr std::array<const char*, kCount> names = {
+        "neighbours", "bond_forces", "contact_forces", "gather", "wall_forces", "integrate"};
+    std::array<double, kCount> seconds{};
+};
+
+class Simulation {
+public:
+    Simulation(Particles balls, Bonds bonds, std::vector<WallDef> walls, Material material,
+               SolverParams params);
+
+    /// Advance up to `steps` steps; stops early on a problem and returns it.
+    std::uint32_t advance(long steps);
+
+    // State (read freely; change only between steps).
+    Particles balls;
+    Bonds bonds;
+    std::vector<Wall> walls;
+    ContactPairs contacts;
+    WallContacts wall_contacts;
+    Material material;
+    SolverParams params;
+    long step = 0;
+    double time = 0.0;
+    std::vector<BondBreakEvent> events;  ///< every break so far, in (step, bond) order
+
+    double dt() const { return dt_; }
+    double critical_dt() const { return critical_dt_; }
+    int neighbour_rebuilds() const { return rebuilds_; }
+    const StageTimes& stage_times() const { return times_; }
+
+    // Diagnostics, computed on demand (not in the step).
+    double kinetic_energy() const;  ///< translational + rotational [J]
+    double elastic_energy() const;  ///< bonds + contacts + walls [J]
+    /// Mean |net force on a ball| / mean |contact force| (physics.md, quasi-static control).
+    double unbalanced_force_ratio() const;
+    int active_contacts() const;
+    /// FNV-1a over the bytes of positions, velocities, spins and bond forces.
+    std::uint64_t state_hash() const;
+
+    /// Recompute the neighbour lists and the time step now (after changing state by hand).
+    void refresh();
+
+private:
+    void rebuild_neighbours();
+    void update_timestep();
+    bool needs_rebuild() const;
+    std::uint32_t step_once();
+
+    // Stages of one step (step.cpp).
+    void compute_bond_forces();
+    void compute_contact_forces();
+    void gather_forces();
+    void compute_wall_forces();
+    void integrate();
+
+    double dt_ = 0.0, critical_dt_ = 0.0;
+    double skin_ = 0.0;
+    int rebuilds_ = 0;
+    Eigen::Matrix3Xd x_at_rebuild_;
+    std::vector<Vec3> wall_disp_at_rebuild_;
+    double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated in integrate)
+    std::vector<PairLoad> bond_load_, contact_load_;
+    Incidence bond_inc_, contact_inc_;
+    std::vector<int> broken_now_;
+    StageTimes times_;
+};
+
+/// The critical time step estimate of physics.md (before the safety factor) [s]:
+/// min over balls of sqrt(m / k_tran) and sqrt(I / k_rot).
+double estimate_critical_dt(const Particles& balls, const Bonds& bonds,
+                            const ContactPairs& contacts, const WallContacts& wall_contacts,
+                            const std::vector<Wall>& walls, const Material& material);
+
+}  // namespace fragkit

@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(fragkit_tests
+  solver/bond_law_test.cpp
+  solver/contact_law_test.cpp
+  solver/dynamics_test.cpp
+  solver/neighbors_test.cpp
+)
+target_link_libraries(fragkit_tests PRIVATE fragkit::solver GTest::gtest_main fragkit_warnings)
+target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)
