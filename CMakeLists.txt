@@ -26,6 +26,8 @@ target_compile_options(fragkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                        -Wno-unknown-pragmas)
 
 add_library(fragkit_options INTERFACE)
+# sqrt without the errno branch; results are unchanged (IEEE sqrt either way).
+target_compile_options(fragkit_options INTERFACE -fno-math-errno)
 if(FRAGKIT_DETERMINISTIC)
   target_compile_options(fragkit_options INTERFACE -ffp-contract=off)
 endif()

@@ -1,6 +1,7 @@
 add_library(fragkit_solver STATIC
   bonds.cpp
   neighbors.cpp
+  packing_io.cpp
   particles.cpp
   simulation.cpp
   step.cpp

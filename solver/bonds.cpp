@@ -17,6 +17,7 @@ void Bonds::reserve(int n) {
     fn.reserve(n);
     mt.reserve(n);
     state.reserve(n);
+    contact_fn.reserve(n);
 }
 
 void Bonds::add(int a, int b) {
@@ -27,10 +28,13 @@ void Bonds::add(int a, int b) {
     fn.push_back(0.0);
     mt.push_back(0.0);
     state.push_back(BondState::Intact);
+    contact_fn.push_back(0.0);
     fs.conservativeResize(3, k + 1);
     mb.conservativeResize(3, k + 1);
+    contact_fs.conservativeResize(3, k + 1);
     fs.col(k).setZero();
     mb.col(k).setZero();
+    contact_fs.col(k).setZero();
 }
 
 void Bonds::clear_forces(int b) {
@@ -52,6 +56,8 @@ Bonds install_bonds(const Particles& balls, double max_gap) {
     bonds.state.assign(n, BondState::Intact);
     bonds.fs.setZero(3, n);
     bonds.mb.setZero(3, n);
+    bonds.contact_fn.assign(n, 0.0);
+    bonds.contact_fs.setZero(3, n);
     for (int k = 0; k < n; ++k) {
         bonds.i[k] = pairs[k].first;
         bonds.j[k] = pairs[k].second;

@@ -1,6 +1,10 @@
 // Parallel bonds as a structure of arrays. A broken bond stays in place with its state set
 // (LAMMPS sets the bond type to 0), so bond indices are stable for the whole run and a
 // history can name a bond by its index from installation to failure.
+//
+// A bonded pair's linear contact (the unbonded part that acts whenever the balls overlap)
+// lives here too, for the whole run, intact or broken: the pair's geometry is then computed
+// once a step for both parts, and the pair never moves between lists when its bond breaks.
 #pragma once
 
 #include <vector>
@@ -18,6 +22,9 @@ struct Bonds {
     std::vector<double> mt;        ///< twisting moment on ball j about the normal [N m]
     Eigen::Matrix3Xd mb;           ///< bending moment on ball j [N m]
     std::vector<BondState> state;  ///< intact, or how it broke
+    // The pair's linear contact.
+    std::vector<double> contact_fn;  ///< normal force, compression positive [N]
+    Eigen::Matrix3Xd contact_fs;     ///< shear force on ball j [N]
 
     int size() const { return static_cast<int>(i.size()); }
     int intact() const;

@@ -1,6 +1,7 @@
 #include "neighbors.h"
 
 #include <algorithm>
+#include <array>
 
 #include "particles.h"
 
@@ -65,6 +66,22 @@ void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<in
         std::sort(row.begin(), row.end());
         for (int j : row) out.emplace_back(i, j);
     }
+}
+
+std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell) {
+    const int n = static_cast<int>(centres.size());
+    std::vector<int> order(n);
+    if (n == 0) return order;
+    Vec3 lo = centres[0];
+    for (const Vec3& x : centres) lo = lo.cwiseMin(x);
+    std::vector<std::array<long, 3>> key(n);
+    for (int k = 0; k < n; ++k) {
+        const Vec3 c = ((centres[k] - lo) / cell).array().floor();
+        key[k] = {static_cast<long>(c.z()), static_cast<long>(c.y()), static_cast<long>(c.x())};
+        order[k] = k;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+    return order;
 }
 
 }  // namespace fragkit

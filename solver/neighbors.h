@@ -15,4 +15,10 @@ struct Particles;
 /// by (i, j). The order does not depend on the thread count.
 void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<int, int>>& out);
 
+/// A permutation of the balls that puts neighbours near each other in memory: balls ordered
+/// by cell (z, then y, then x) of a grid with cells `cell` wide [m]. Pair kernels read both
+/// balls of a pair; in file order (random for most packings) every read misses the cache and
+/// two threads slow each other down.
+std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell);
+
 }  // namespace fragkit

@@ -13,13 +13,13 @@ struct PairGeometry {
 
 /// Geometry at t and motion increments over the step of ball j relative to ball i
 /// (physics.md, "Geometry of a contact": x_c = x_i + (R_i + g/2) n).
-inline PairGeometry ball_pair_geometry(const Vec3& xi, const Vec3& xj, const Vec3& vi,
+[[gnu::always_inline]] inline PairGeometry ball_pair_geometry(const Vec3& xi, const Vec3& xj, const Vec3& vi,
                                        const Vec3& vj, const Vec3& wi, const Vec3& wj,
                                        double ri, double rj, double dt) {
     const Vec3 d = xj - xi;
     const double dist = d.norm();
     PairGeometry g;
-    g.k.n = d / dist;
+    g.k.n = d * (1.0 / dist);
     g.k.gap = dist - ri - rj;
     g.arm_i = ri + 0.5 * g.k.gap;
     g.arm_j = rj + 0.5 * g.k.gap;

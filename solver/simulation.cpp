@@ -10,13 +10,10 @@
 
 namespace fragkit {
 
-void Incidence::build(int n_balls, const std::vector<int>& i, const std::vector<int>& j,
-                      const std::vector<BondState>* state) {
+void Incidence::build(int n_balls, const std::vector<int>& i, const std::vector<int>& j) {
     const int np = static_cast<int>(i.size());
-    auto keep = [&](int p) { return !state || (*state)[p] == BondState::Intact; };
     start.assign(n_balls + 1, 0);
     for (int p = 0; p < np; ++p) {
-        if (!keep(p)) continue;
         ++start[i[p] + 1];
         ++start[j[p] + 1];
     }
@@ -24,7 +21,6 @@ void Incidence::build(int n_balls, const std::vector<int>& i, const std::vector<
     entry.resize(start[n_balls]);
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (int p = 0; p < np; ++p) {  // pair order, so each ball's list is sorted by pair
-        if (!keep(p)) continue;
         entry[fill[i[p]]++] = 2 * p;
         entry[fill[j[p]]++] = 2 * p + 1;
     }
@@ -39,8 +35,11 @@ Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> 
     for (WallDef& d : wall_defs) walls.push_back(Wall{std::move(d)});
     skin_ = params.skin > 0 ? params.skin
                             : (balls.size() > 0 ? 0.2 * balls.radius.maxCoeff() : 1e-4);
+    for (int b = 1; b < bonds.size(); ++b)  // the contact list's merge relies on this order
+        FRAGKIT_ASSERT(std::make_pair(bonds.i[b - 1], bonds.j[b - 1]) <
+                       std::make_pair(bonds.i[b], bonds.j[b]));
     bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
-    bond_inc_.build(balls.size(), bonds.i, bonds.j, &bonds.state);
+    bond_inc_.build(balls.size(), bonds.i, bonds.j);
     refresh();
 }
 
@@ -63,6 +62,20 @@ void Simulation::rebuild_neighbours() {
     // one merge carries each surviving contact's shear history over.
     std::vector<std::pair<int, int>> pairs;
     find_pairs(balls, skin_, pairs);
+    {
+        // Bonded pairs keep their linear contact in the bond arrays: leave them out here.
+        // Both lists are sorted by (i, j), so one merge finds them.
+        std::size_t kept = 0;
+        for (std::size_t p = 0, b = 0; p < pairs.size(); ++p) {
+            while (b < static_cast<std::size_t>(bonds.size()) &&
+                   std::make_pair(bonds.i[b], bonds.j[b]) < pairs[p])
+                ++b;
+            const bool bonded = b < static_cast<std::size_t>(bonds.size()) &&
+                                bonds.i[b] == pairs[p].first && bonds.j[b] == pairs[p].second;
+            if (!bonded) pairs[kept++] = pairs[p];
+        }
+        pairs.resize(kept);
+    }
     ContactPairs next;
     const int np = static_cast<int>(pairs.size());
     next.i.resize(np);
@@ -150,9 +163,13 @@ double estimate_critical_dt(const Particles& balls, const Bonds& bonds,
         add_contact(b, s.kn, s.ks, r);
     }
     for (int k = 0; k < bonds.size(); ++k) {
-        if (bonds.state[k] != BondState::Intact) continue;
         const int i = bonds.i[k], j = bonds.j[k];
         const double ri = balls.radius[i], rj = balls.radius[j];
+        // A bonded pair's linear contact is not in the candidate list: count it here.
+        const auto lin = LinearContact::stiffness(material.contact, std::min(ri, rj), ri + rj);
+        add_contact(i, lin.kn, lin.ks, ri);
+        add_contact(j, lin.kn, lin.ks, rj);
+        if (bonds.state[k] != BondState::Intact) continue;
         const auto s = ParallelBond::section(material.bond, std::min(ri, rj), ri + rj);
         const double moment = std::max(s.kn * s.inertia, s.ks * s.polar);
         for (auto [b, r] : {std::pair{i, ri}, std::pair{j, rj}}) {
@@ -198,8 +215,12 @@ double Simulation::kinetic_energy() const {
 double Simulation::elastic_energy() const {
     double e = 0.0;
     for (int k = 0; k < bonds.size(); ++k) {
-        if (bonds.state[k] != BondState::Intact) continue;
         const double ri = balls.radius[bonds.i[k]], rj = balls.radius[bonds.j[k]];
+        if (bonds.contact_fn[k] > 0.0)
+            e += LinearContact::energy(
+                bonds.contact_fn[k], bonds.contact_fs.col(k),
+                LinearContact::stiffness(material.contact, std::min(ri, rj), ri + rj));
+        if (bonds.state[k] != BondState::Intact) continue;
         e += ParallelBond::energy(bonds.load(k),
                                   ParallelBond::section(material.bond, std::min(ri, rj), ri + rj));
     }
@@ -220,8 +241,10 @@ double Simulation::elastic_energy() const {
 }
 
 int Simulation::active_contacts() const {
-    return static_cast<int>(std::count_if(contacts.fn.begin(), contacts.fn.end(),
-                                          [](double f) { return f > 0.0; }));
+    auto positive = [](double f) { return f > 0.0; };
+    return static_cast<int>(std::count_if(contacts.fn.begin(), contacts.fn.end(), positive) +
+                            std::count_if(bonds.contact_fn.begin(), bonds.contact_fn.end(),
+                                          positive));
 }
 
 double Simulation::unbalanced_force_ratio() const {
@@ -235,7 +258,7 @@ double Simulation::unbalanced_force_ratio() const {
     double contact = 0.0;
     int count = 0;
     for (int k = 0; k < bonds.size(); ++k) {
-        if (bonds.state[k] != BondState::Intact) continue;
+        if (bonds.state[k] != BondState::Intact && bonds.contact_fn[k] == 0.0) continue;
         contact += bond_load_[k].f_j.norm();
         ++count;
     }
@@ -268,6 +291,10 @@ std::uint64_t Simulation::state_hash() const {
     mix_matrix(bonds.fs);
     mix_matrix(bonds.mb);
     mix(bonds.state.data(), bonds.state.size());
+    mix(bonds.contact_fn.data(), sizeof(double) * bonds.contact_fn.size());
+    mix_matrix(bonds.contact_fs);
+    mix(contacts.fn.data(), sizeof(double) * contacts.fn.size());
+    mix_matrix(contacts.fs);
     mix(&step, sizeof step);
     return h;
 }

@@ -72,9 +72,7 @@ struct PairLoad {
 /// side 0 = ball i, 1 = ball j).
 struct Incidence {
     std::vector<int> start, entry;
-    /// Pairs whose `state` (when given) is not Intact are left out.
-    void build(int n_balls, const std::vector<int>& i, const std::vector<int>& j,
-               const std::vector<BondState>* state = nullptr);
+    void build(int n_balls, const std::vector<int>& i, const std::vector<int>& j);
 };
 
 struct StageTimes {

@@ -66,51 +66,86 @@ std::uint32_t Simulation::step_once() {
 void Simulation::compute_bond_forces() {
     const double dt = dt_;
     const ParallelBond::Params& bp = material.bond;
+    const LinearContact::Params& cp = material.contact;
     const double tan_phi = std::tan(bp.friction_angle);
     const int nb = bonds.size();
     std::vector<BondBreakEvent> broken;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel
+    {
+    // Section and stiffness depend only on the two radii: remember the last pair's, which in a
+    // packing of equal balls is every pair's (it saves three divisions a bond).
+    double memo_ri = -1.0, memo_rj = -1.0;
+    ParallelBond::Section sec{};
+    LinearContact::Stiffness lin{};
+#pragma omp for schedule(static)
     for (int b = 0; b < nb; ++b) {
-        if (bonds.state[b] != BondState::Intact) continue;
         const int i = bonds.i[b], j = bonds.j[b];
         const double ri = balls.radius[i], rj = balls.radius[j];
+        if (ri != memo_ri || rj != memo_rj) {
+            sec = ParallelBond::section(bp, std::min(ri, rj), ri + rj);
+            lin = LinearContact::stiffness(cp, std::min(ri, rj), ri + rj);
+            memo_ri = ri;
+            memo_rj = rj;
+        }
+        const bool intact = bonds.state[b] == BondState::Intact;
+        PairLoad& out = bond_load_[b];
+        if (!intact) {
+            // A broken bond's pair is an ordinary contact from now on; apart, it costs this.
+            const double reach = ri + rj;
+            if ((balls.x.col(j) - balls.x.col(i)).squaredNorm() > reach * reach) {
+                bonds.contact_fn[b] = 0.0;
+                bonds.contact_fs.col(b).setZero();
+                out = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+                continue;
+            }
+        }
         const PairGeometry g = ball_pair_geometry(balls.x.col(i), balls.x.col(j), balls.v.col(i),
                                                   balls.v.col(j), balls.w.col(i), balls.w.col(j),
                                                   ri, rj, dt);
-        const ParallelBond::Section sec = ParallelBond::section(bp, std::min(ri, rj), ri + rj);
-        ParallelBond::State st = bonds.load(b);
-        ParallelBond::update(g.k, sec, st);
-        const ParallelBond::Stress stress = ParallelBond::stress(st, sec, bp, tan_phi);
-        const BondState mode = ParallelBond::failure(stress, bp);
-        PairLoad& out = bond_load_[b];
-        if (mode != BondState::Intact) {
-            // Gone for good: force, moments and stiffness vanish at once (physics.md).
-            bonds.state[b] = mode;
-            bonds.clear_forces(b);
-            out = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-            const BondBreakEvent e{step, time, b, i, j, mode,
-                                   balls.x.col(i) + g.arm_i * g.k.n, g.k.n,
-                                   stress.sigma, stress.tau};
-#pragma omp critical(fragkit_break_events)
-            broken.push_back(e);
-            continue;
-        }
-        bonds.store(b, st);
         const Vec3& n = g.k.n;
-        const Vec3 f_j = -st.fn * n + st.fs;
-        const Vec3 m_j = st.mt * n + st.mb;
+        // Linear part (physics.md: total force on the pair = linear part + bond part).
+        Vec3 f_j = Vec3::Zero();
+        if (g.k.gap <= 0.0) {
+            Vec3 fs = bonds.contact_fs.col(b);
+            const LinearContact::Force lf = LinearContact::compute(g.k, lin, cp.friction, fs);
+            bonds.contact_fs.col(b) = fs;
+            bonds.contact_fn[b] = lf.fn;
+            f_j = lf.fn * n + fs;
+        } else {
+            bonds.contact_fn[b] = 0.0;
+            bonds.contact_fs.col(b).setZero();
+        }
+        Vec3 m_j = Vec3::Zero();
+        if (intact) {
+            ParallelBond::State st = bonds.load(b);
+            ParallelBond::update(g.k, sec, st);
+            const BondState mode = ParallelBond::check(st, sec, bp, tan_phi);
+            if (mode == BondState::Intact) {
+                bonds.store(b, st);
+                f_j += -st.fn * n + st.fs;
+                m_j = st.mt * n + st.mb;
+            } else {
+                // Gone for good: force, moments and stiffness vanish at once (physics.md).
+                const ParallelBond::Stress stress = ParallelBond::stress(st, sec, bp, tan_phi);
+                bonds.state[b] = mode;
+                bonds.clear_forces(b);
+                const BondBreakEvent e{step, time, b, i, j, mode, balls.x.col(i) + g.arm_i * n,
+                                       n, stress.sigma, stress.tau};
+#pragma omp critical(fragkit_break_events)
+                broken.push_back(e);
+            }
+        }
         const Vec3 nxf = n.cross(f_j);
         out.f_j = f_j;
         out.t_i = -g.arm_i * nxf - m_j;  // (x_c - x_i) x (-f_j) - m_j
         out.t_j = -g.arm_j * nxf + m_j;  // (x_c - x_j) x f_j + m_j
     }
+    }  // omp parallel
     if (broken.empty()) return;
-    // Rare path: emit the events in bond order (the order threads found them in varies) and
-    // drop the broken bonds from the per-ball gather.
+    // Rare path: emit the events in bond order (the order threads found them in varies).
     std::sort(broken.begin(), broken.end(),
               [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
     events.insert(events.end(), broken.begin(), broken.end());
-    bond_inc_.build(balls.size(), bonds.i, bonds.j, &bonds.state);
 }
 
 void Simulation::compute_contact_forces() {

@@ -34,20 +34,25 @@ struct ParallelBond {
 
     /// Geometry and stiffness of one bond's cross-section.
     struct Section {
-        double rb;       ///< bond radius [m]
-        double area;     ///< A [m^2]
-        double inertia;  ///< I [m^4]
-        double polar;    ///< J [m^4]
-        double kn;       ///< normal stiffness per unit area [Pa/m]
-        double ks;       ///< shear stiffness per unit area [Pa/m]
+        double rb;        ///< bond radius [m]
+        double area;      ///< A [m^2]
+        double inertia;   ///< I [m^4]
+        double polar;     ///< J [m^4]
+        double kn;        ///< normal stiffness per unit area [Pa/m]
+        double ks;        ///< shear stiffness per unit area [Pa/m]
+        double inv_area;  ///< 1 / A [1/m^2]
+        double inv_rb;    ///< 1 / Rb [1/m]
     };
 
+    /// Two divisions; everything else is products, since the kernel calls this per bond.
     static Section section(const Params& p, double r_min, double length) {
         const double rb = p.radius_multiplier * r_min;
         const double rb2 = rb * rb;
-        const double kn = p.effective_modulus / length;
-        return {rb, kPi * rb2, 0.25 * kPi * rb2 * rb2, 0.5 * kPi * rb2 * rb2, kn,
-                kn / p.stiffness_ratio};
+        const double inv_rb = 1.0 / rb;
+        const double kn = p.effective_modulus * (1.0 / length);
+        const double area = kPi * rb2;
+        return {rb,  area, 0.25 * area * rb2, 0.5 * area * rb2, kn, kn / p.stiffness_ratio,
+                inv_rb * inv_rb * (1.0 / kPi), inv_rb};
     }
 
     /// Forces and moments the bond carries, acting on ball 2.
@@ -89,6 +94,25 @@ struct ParallelBond {
     static BondState failure(const Stress& st, const Params& p) {
         if (st.sigma >= p.tensile_strength) return BondState::BrokenTensile;
         if (st.tau >= st.shear_strength) return BondState::BrokenShear;
+        return BondState::Intact;
+    }
+
+    /// The same verdict as failure(stress(...)) without its two square roots, for the kernel:
+    /// with Rb/I = 4/(A Rb) and Rb/J = 2/(A Rb), "s0 + k |M| >= limit" is decided as
+    /// "limit - s0 <= 0 or k^2 |M|^2 >= (limit - s0)^2". The stress itself is only computed
+    /// for the rare bond that breaks.
+    static BondState check(const State& st, const Section& s, const Params& p, double tan_phi) {
+        const double sigma_n = st.fn * s.inv_area;
+        const double bend = p.moment_factor * 4.0 * s.inv_area * s.inv_rb;  // beta Rb / I
+        const double t_margin = p.tensile_strength - sigma_n;
+        if (t_margin <= 0.0 || bend * bend * st.mb.squaredNorm() >= t_margin * t_margin)
+            return BondState::BrokenTensile;
+        const double twist = p.moment_factor * 2.0 * s.inv_area * s.inv_rb;  // beta Rb / J
+        const double tau_c = p.cohesion - std::min(sigma_n, p.tensile_strength) * tan_phi;
+        const double s_margin = tau_c - twist * std::abs(st.mt);
+        if (s_margin <= 0.0 ||
+            st.fs.squaredNorm() * s.inv_area * s.inv_area >= s_margin * s_margin)
+            return BondState::BrokenShear;
         return BondState::Intact;
     }
 

@@ -177,3 +177,36 @@ TEST(ParallelBond, MomentFactorScalesTheMomentStress) {
 
 }  // namespace
 }  // namespace fragkit
+
+namespace fragkit {
+namespace {
+
+TEST(ParallelBond, FastCheckAgreesWithTheStressVerdict) {
+    // The kernel's square-root-free check must give the verdict of failure(stress()) for any
+    // state; sample states around the strength envelope, with and without a friction angle.
+    std::mt19937 rng(5);
+    ParallelBond::Params p;
+    const auto sec = ParallelBond::section(p, 1.5e-3, 3e-3);
+    std::uniform_real_distribution<double> f(-3 * p.cohesion * sec.area, 3 * p.cohesion * sec.area);
+    std::uniform_real_distribution<double> m(-1.0, 1.0);
+    int broken[3] = {0, 0, 0};
+    for (double phi : {0.0, 0.4}) {
+        p.friction_angle = phi;
+        for (int k = 0; k < 20000; ++k) {
+            const double scale = std::pow(10.0, 1.2 * m(rng) - 0.9);  // spans intact and broken
+            ParallelBond::State st{scale * f(rng) * 0.3, scale * Vec3(f(rng), f(rng), 0),
+                                   scale * 2e-3 * m(rng), scale * Vec3(0, 2e-3 * m(rng), 0)};
+            const auto expected = ParallelBond::failure(
+                ParallelBond::stress(st, sec, p, std::tan(phi)), p);
+            ASSERT_EQ(ParallelBond::check(st, sec, p, std::tan(phi)), expected) << k;
+            ++broken[static_cast<int>(expected)];
+        }
+    }
+    RecordProperty("verdicts", std::to_string(broken[0]) + "/" + std::to_string(broken[1]) + "/" + std::to_string(broken[2]));
+    EXPECT_GT(broken[0], 1000);  // every verdict was exercised
+    EXPECT_GT(broken[1], 1000);
+    EXPECT_GT(broken[2], 1000);
+}
+
+}  // namespace
+}  // namespace fragkit

@@ -1,0 +1,153 @@
+// Whole-step throughput of the solver on a bonded specimen of 3 mm balls the size of the
+// reference grain, squeezed between two plates (issue 2's benchmark). Reports the median over
+// repeats of ball-steps and bond-steps per second at each thread count, and the stage split.
+//
+//   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc]
+//
+// By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
+// 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "solver/neighbors.h"
+#include "solver/packing_io.h"
+#include "solver/simulation.h"
+
+using namespace fragkit;
+
+namespace {
+
+constexpr double kR = 1.5e-3;
+
+// FCC lattice of 3 mm balls (bonded neighbours 1 um apart) inside a cylinder of diameter D and
+// height H, axis z.
+Particles fcc_cylinder(double diameter, double height) {
+    std::vector<Vec3> x;
+    const double a = (2 * kR + 1e-6) * std::sqrt(2.0);
+    const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+    const int n = static_cast<int>(std::max(diameter, height) / a) + 2;
+    const double rc = diameter / 2 - kR;
+    for (int k = -n; k <= n; ++k)
+        for (int j = -n; j <= n; ++j)
+            for (int i = -n; i <= n; ++i)
+                for (const Vec3& s : basis) {
+                    const Vec3 p = a * (Vec3(i, j, k) + s);
+                    if (std::hypot(p.x(), p.y()) <= rc && std::abs(p.z()) <= height / 2 - kR)
+                        x.push_back(p);
+                }
+    return Particles::make(x, std::vector<double>(x.size(), kR), 2400.0);
+}
+
+Simulation make_specimen(const Particles& balls) {
+    Bonds bonds = install_bonds(balls, 2e-6);
+    // Plates across y (the loading direction), touching the top and bottom balls.
+    const double top = balls.x.row(1).maxCoeff() + kR, bottom = balls.x.row(1).minCoeff() - kR;
+    WallDef lo, hi;
+    lo.name = "bottom";
+    lo.point = Vec3(0, bottom, 0);
+    lo.normal = Vec3(0, 1, 0);
+    lo.velocity = Vec3(0, 0.01, 0);
+    hi.name = "top";
+    hi.point = Vec3(0, top, 0);
+    hi.normal = Vec3(0, -1, 0);
+    hi.velocity = Vec3(0, -0.01, 0);
+    return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, SolverParams{});
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    long steps = 2000;
+    int repeats = 5;
+    double height = 0.032;
+    bool fcc = false;
+    std::string packing = FRAGKIT_SOURCE_DIR "/../shared/data/packings/packing_D60_H60_seed1.txt";
+    for (int a = 1; a < argc; ++a) {
+        if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
+        else if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) repeats = std::stoi(argv[++a]);
+        else if (!std::strcmp(argv[a], "--height") && a + 1 < argc) height = std::stod(argv[++a]);
+        else if (!std::strcmp(argv[a], "--packing") && a + 1 < argc) packing = argv[++a];
+        else if (!std::strcmp(argv[a], "--fcc")) fcc = true;
+        else {
+            std::fprintf(stderr,
+                         "usage: %s [--steps N] [--repeats K] [--packing FILE | --fcc "
+                         "[--height H_m]]\n",
+                         argv[0]);
+            return 2;
+        }
+    }
+    Particles balls;
+    std::string what;
+    if (fcc) {
+        balls = fcc_cylinder(0.06, height);
+        what = "FCC cylinder D=60 mm H=" + std::to_string(height * 1e3) + " mm";
+    } else {
+        try {
+            const BallList list = read_ball_list(packing, AxisMap::YToZ);
+            // Packings come in file order; put neighbours together in memory, as fragkit does
+            // with every specimen it builds.
+            const std::vector<int> order = spatial_order(list.centres, 2 * kR);
+            std::vector<Vec3> centres;
+            std::vector<double> radii;
+            for (int k : order) {
+                centres.push_back(list.centres[k]);
+                radii.push_back(list.radii[k]);
+            }
+            balls = Particles::make(centres, radii, 2400.0);
+            what = packing;
+        } catch (const InputError& e) {
+            std::fprintf(stderr, "%s\n(use --fcc for a lattice specimen)\n", e.what());
+            return 1;
+        }
+    }
+    {
+        Simulation probe = make_specimen(balls);
+        std::printf("specimen: %s\n  %d balls, %d bonds, %d contact candidates, dt=%.3e s\n",
+                    what.c_str(), balls.size(), probe.bonds.size(), probe.contacts.size(),
+                    probe.dt());
+    }
+    std::printf("steps per run %ld, repeats %d (median reported)\n", steps, repeats);
+    double base = 0.0;
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        std::vector<double> secs;
+        StageTimes stages;
+        for (int r = 0; r < repeats; ++r) {
+            Simulation sim = make_specimen(balls);
+            sim.advance(50);  // warm the caches and the neighbour lists
+            const StageTimes before = sim.stage_times();
+            const auto t0 = std::chrono::steady_clock::now();
+            sim.advance(steps);
+            secs.push_back(
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            for (int s = 0; s < StageTimes::kCount; ++s)
+                stages.seconds[s] += sim.stage_times().seconds[s] - before.seconds[s];
+            if (r == repeats - 1)
+                std::printf("  [%d threads] after run: %zu broken bonds, %d rebuilds\n", threads,
+                            sim.events.size(), sim.neighbour_rebuilds());
+        }
+        std::sort(secs.begin(), secs.end());
+        const double med = secs[secs.size() / 2];
+        const Simulation probe = make_specimen(balls);
+        const double ball_steps = double(balls.size()) * steps / med;
+        const double bond_steps = double(probe.bonds.size()) * steps / med;
+        if (threads == 1) base = med;
+        std::printf("threads=%d  median %.3f s  %.2f us/step  %.2f M ball-steps/s  %.2f M "
+                    "bond-steps/s  (%.2f M bond-steps/s per core)  speed-up %.2fx\n",
+                    threads, med, 1e6 * med / steps, ball_steps / 1e6, bond_steps / 1e6,
+                    bond_steps / 1e6 / threads, base / med);
+        double total = 0;
+        for (double s : stages.seconds) total += s;
+        std::printf("  stages:");
+        for (int s = 0; s < StageTimes::kCount; ++s)
+            std::printf(" %s %.0f%%", StageTimes::names[s], 100 * stages.seconds[s] / total);
+        std::printf("\n");
+    }
+    return 0;
+}
