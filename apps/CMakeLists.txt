@@ -1,2 +1,5 @@
-add_executable(fragkit fragkit/main.cpp)
-target_link_libraries(fragkit PRIVATE fragkit::solver fragkit_warnings)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_executable(fragkit fragkit/main.cpp fragkit/run_command.cpp)
+target_link_libraries(fragkit PRIVATE fragkit::run CLI11::CLI11 nlohmann_json::nlohmann_json
+                      fragkit_warnings)

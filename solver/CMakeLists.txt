@@ -1,6 +1,7 @@
 add_library(fragkit_solver STATIC
   bonds.cpp
   neighbors.cpp
+  packing.cpp
   packing_io.cpp
   particles.cpp
   simulation.cpp
@@ -12,3 +13,6 @@ target_include_directories(fragkit_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragkit_solver
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fragkit_options
   PRIVATE fragkit_warnings)
+add_subdirectory(case)
+add_subdirectory(history)
+add_subdirectory(run)

@@ -26,6 +26,17 @@ WallProximity wall_proximity(const Wall& w, const Vec3& x) {
             const double r = radial.norm();
             return {radial / r, r - d.radius};
         }
+        case WallKind::Tube: {
+            const Vec3 radial(rel[0], rel[1], 0.0);
+            const double r = radial.norm();
+            if (r == 0.0) return {Vec3(1, 0, 0), d.radius};  // on the axis: any direction
+            return {-radial / r, d.radius - r};
+        }
+        case WallKind::Shell: {
+            const double r = rel.norm();
+            if (r == 0.0) return {Vec3(1, 0, 0), d.radius};
+            return {-rel / r, d.radius - r};
+        }
     }
     return {d.normal, rel.dot(d.normal)};
 }

@@ -14,6 +14,8 @@ enum class WallKind : std::uint8_t {
     Plane,      ///< infinite flat plate
     Rectangle,  ///< finite flat plate
     Cylinder,   ///< convex cylinder, axis along z; a small radius is a knife edge
+    Tube,       ///< concave cylinder, axis along z, balls inside (a packing vessel)
+    Shell,      ///< concave sphere, balls inside (a packing vessel)
 };
 
 struct WallDef {
@@ -24,7 +26,7 @@ struct WallDef {
     Vec3 u_axis{1, 0, 0};  ///< rectangle: first in-plane axis (unit, perpendicular to normal)
     double half_u = 0;     ///< rectangle: half extent along u_axis [m]
     double half_v = 0;     ///< rectangle: half extent along normal x u_axis [m]
-    double radius = 0;     ///< cylinder: radius [m]
+    double radius = 0;     ///< cylinder, tube and shell: radius [m]
     Vec3 velocity{0, 0, 0};  ///< prescribed velocity [m/s]
 };
 

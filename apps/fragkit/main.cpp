@@ -1,1 +1,19 @@
-int main(){}
+// fragkit: one command, with a subcommand per job (docs/cli.md).
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"fragkit: bonded-particle DEM for crushable grains, and post-run analysis of "
+                 "fracture histories"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", fragkit::kFragkitVersion);
+    fragkit::cli::add_pack(app);
+    fragkit::cli::add_run(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    return fragkit::cli::exit_code();
+}

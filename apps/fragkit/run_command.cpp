@@ -1,0 +1,239 @@
+// fragkit run CASE.toml -o OUT/ [--json] [--threads N]
+// fragkit pack CASE.toml -o PACKING.txt [--json]
+#include <omp.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "solver/run/run.h"
+
+namespace fragkit::cli {
+namespace {
+
+int g_exit = 0;
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void on_signal(int sig) {
+    g_signal = sig;
+    g_stop = true;
+}
+
+nlohmann::json packing_json(const PackingReport& r) {
+    return {{"balls", r.balls},
+            {"porosity", r.porosity},
+            {"contact_coordination", r.contact_coordination},
+            {"mean_overlap_m", r.mean_overlap},
+            {"radius_scale", r.radius_scale},
+            {"cycles", r.cycles},
+            {"seconds", r.seconds}};
+}
+
+nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
+    nlohmann::json walls = nlohmann::json::array();
+    for (const WallSummary& w : s.walls)
+        walls.push_back({{"name", w.name},
+                         {"kind", w.kind},
+                         {"angle_deg", w.angle_deg},
+                         {"peak_force_N", w.peak_force},
+                         {"force_at_peak_N", w.force_at_peak}});
+    nlohmann::json j = {{"case", s.case_name},
+                        {"history", history},
+                        {"peak_load_N", s.peak_load},
+                        {"travel_at_peak_m", s.travel_at_peak},
+                        {"broken_bonds_tensile", s.broken_tensile},
+                        {"broken_bonds_shear", s.broken_shear},
+                        {"balls", s.balls},
+                        {"bonds", s.bonds},
+                        {"steps", s.steps},
+                        {"dt_s", s.dt},
+                        {"wall_seconds", s.wall_seconds},
+                        {"stop_reason", s.stop_reason},
+                        {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},
+                        {"max_unbalanced_ratio_loading", s.max_unbalanced_loading},
+                        {"walls", walls},
+                        {"packing", packing_json(s.packing)}};
+    if (!s.error.empty()) j["error"] = s.error;
+    return j;
+}
+
+void print_summary(const RunSummary& s, const std::string& history) {
+    std::printf("case %s: %d balls, %d bonds, %ld steps of %.3g s, %.1f s wall time\n",
+                s.case_name.c_str(), s.balls, s.bonds, s.steps, s.dt, s.wall_seconds);
+    std::printf("  peak load %.4g kN at %.4g mm of top-wall travel (stop: %s)\n",
+                s.peak_load / 1e3, s.travel_at_peak * 1e3, s.stop_reason.c_str());
+    std::printf("  broken bonds: %d tensile, %d shear\n", s.broken_tensile, s.broken_shear);
+    std::printf("  unbalanced force ratio while loading: mean %.2e, max %.2e\n",
+                s.mean_unbalanced_loading, s.max_unbalanced_loading);
+    for (const WallSummary& w : s.walls)
+        std::printf("  %-24s peak %.4g kN, at the load peak %.4g kN\n", w.name.c_str(),
+                    w.peak_force / 1e3, w.force_at_peak / 1e3);
+    std::printf("  history: %s\n", history.c_str());
+}
+
+// A progress bar on a terminal, plain periodic lines otherwise (logs, CI, pipes).
+struct ProgressDisplay {
+    bool tty = isatty(fileno(stderr));
+    double last_line = -1e9;
+
+    void operator()(const RunProgress& p) {
+        const double left = p.fraction_done > 0.01 ? p.elapsed * (1 - p.fraction_done) / p.fraction_done : 0;
+        if (tty) {
+            const int width = 30, filled = static_cast<int>(p.fraction_done * width);
+            std::fprintf(stderr, "\r[%.*s%*s] travel %.3f mm  load %.3f kN (peak %.3f)  broken %d  ~%.0f s left ",
+                         filled, "##############################", width - filled, "",
+                         p.travel * 1e3, p.load / 1e3, p.peak_load / 1e3, p.broken, left);
+            std::fflush(stderr);
+        } else if (p.elapsed - last_line >= 10.0) {
+            last_line = p.elapsed;
+            std::fprintf(stderr,
+                         "fragkit: step %ld  travel %.4f mm  load %.4f kN  peak %.4f kN  broken %d"
+                         "  unbalanced %.1e  %.0f s\n",
+                         p.step, p.travel * 1e3, p.load / 1e3, p.peak_load / 1e3, p.broken,
+                         p.unbalanced, p.elapsed);
+        }
+    }
+    void finish() {
+        if (tty) std::fprintf(stderr, "\n");
+    }
+};
+
+struct RunArgs {
+    std::string case_path, out_dir;
+    bool json = false;
+    int threads = 0;
+};
+
+void run_command(const RunArgs& a) {
+    CaseSpec c;
+    try {
+        c = read_case(a.case_path);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit run: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    }
+    if (a.threads > 0) omp_set_num_threads(a.threads);
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(a.out_dir, ec);
+    if (ec) {
+        std::fprintf(stderr, "fragkit run: cannot create %s: %s\n", a.out_dir.c_str(),
+                     ec.message().c_str());
+        set_exit_code(2);
+        return;
+    }
+    const std::string history = (fs::path(a.out_dir) / "run.h5").string();
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    ProgressDisplay display;
+    RunOptions opt;
+    opt.history_path = history;
+    opt.stop = &g_stop;
+    opt.on_stage = [](const char* s) { std::fprintf(stderr, "fragkit: %s\n", s); };
+    opt.on_progress = [&display](const RunProgress& p) { display(p); };
+    RunSummary s;
+    try {
+        s = run_case(c, opt);
+    } catch (const InputError& e) {
+        display.finish();
+        std::fprintf(stderr, "fragkit run: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    } catch (const std::exception& e) {
+        display.finish();
+        std::fprintf(stderr, "fragkit run: %s\n", e.what());
+        set_exit_code(1);
+        return;
+    }
+    display.finish();
+    const nlohmann::json j = summary_json(s, history);
+    std::ofstream(fs::path(a.out_dir) / "summary.json") << j.dump(2) << "\n";
+    if (a.json) std::printf("%s\n", j.dump(2).c_str());
+    else print_summary(s, history);
+    if (s.interrupted) {
+        const int sig = g_signal.load();
+        std::fprintf(stderr, "fragkit run: interrupted by %s; the history holds everything up to "
+                             "the stop\n", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        set_exit_code(128 + (sig ? sig : SIGINT));
+    } else if (!s.error.empty()) {
+        std::fprintf(stderr, "fragkit run: stopped: %s; the history is kept\n", s.error.c_str());
+        set_exit_code(1);
+    }
+}
+
+struct PackArgs {
+    std::string case_path, out;
+    bool json = false;
+};
+
+void pack_command(const PackArgs& a) {
+    CaseSpec c;
+    try {
+        c = read_case(a.case_path);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit pack: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    }
+    const bool tty = isatty(fileno(stderr));
+    Packing p;
+    try {
+        p = grain_packing(c, [tty](long cycle, const char* phase, double overlap) {
+            if (tty)
+                std::fprintf(stderr, "\rfragkit pack: cycle %ld  %s  mean overlap %.3e m   ", cycle,
+                             phase, overlap);
+        });
+        if (tty) std::fprintf(stderr, "\n");
+        BallList list{p.centres, p.radii};
+        const PackingReport& r = p.report;
+        char header[512];
+        std::snprintf(header, sizeof header,
+                      "fragkit %s packing for case %s (seed %llu)\nballs %d, porosity %.4f, "
+                      "contact coordination %.3f, mean overlap %.3e m, radius scale %.6f",
+                      kFragkitVersion, c.name.c_str(),
+                      static_cast<unsigned long long>(c.packing.seed), r.balls, r.porosity,
+                      r.contact_coordination, r.mean_overlap, r.radius_scale);
+        write_ball_list(a.out, list, header);
+        nlohmann::json j = packing_json(r);
+        j["file"] = a.out;
+        if (a.json) std::printf("%s\n", j.dump(2).c_str());
+        else std::printf("%s\nwrote %s\n", header, a.out.c_str());
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit pack: %s\n", e.what());
+        set_exit_code(2);
+    }
+}
+
+}  // namespace
+
+int exit_code() { return g_exit; }
+void set_exit_code(int code) { g_exit = code; }
+
+void add_run(CLI::App& app) {
+    auto args = std::make_shared<RunArgs>();
+    CLI::App* cmd = app.add_subcommand("run", "run a case file and write its fracture history");
+    cmd->add_option("case", args->case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("-o,--out", args->out_dir, "output directory (run.h5, summary.json)")->required();
+    cmd->add_flag("--json", args->json, "print the summary as JSON");
+    cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)");
+    cmd->callback([args] { run_command(*args); });
+}
+
+void add_pack(CLI::App& app) {
+    auto args = std::make_shared<PackArgs>();
+    CLI::App* cmd = app.add_subcommand("pack", "build a case's packing and write it as a ball list");
+    cmd->add_option("case", args->case_path, "case file (TOML); its [grain] table is used")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("-o,--out", args->out, "ball list to write (x y z r per line)")->required();
+    cmd->add_flag("--json", args->json, "print the packing report as JSON");
+    cmd->callback([args] { pack_command(*args); });
+}
+
+}  // namespace fragkit::cli

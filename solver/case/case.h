@@ -1,0 +1,70 @@
+// Case files: what a run loads, in TOML with named keys (docs/case-format.md). Every key is
+// checked before any work is done: an unknown key, a wrong type or an out-of-range value
+// throws InputError("FILE:LINE:COLUMN: key 'a.b': expected ..., got ...").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "solver/packing.h"
+#include "solver/packing_io.h"
+
+namespace fragkit {
+
+enum class ContactKind : std::uint8_t {
+    Plate,     ///< flat rigid plate
+    Cylinder,  ///< convex rigid cylinder, axis along z (grain-on-grain contact)
+    Linear,    ///< knife edge: a cylinder of small radius
+};
+
+struct LoadingWall {
+    ContactKind kind = ContactKind::Plate;
+    double angle_deg = 90;  ///< position in the x-y plane, counter-clockwise from +x [deg]
+    double speed = 0.01;    ///< toward the grain's centre [m/s]
+    double radius = 0;      ///< cylinder or knife-edge radius [m] (plate: unused)
+    double friction = 0;    ///< ball-wall friction coefficient [-]
+};
+
+struct RunControl {
+    double stop_load_fraction = 0.5;  ///< stop once the load falls below this x peak [-]
+    double min_peak_load = 10.0;      ///< the drop rule applies once the peak exceeds this [N]
+    double max_travel = 0.004;        ///< stop at this top-wall travel [m]
+    double dt = 0;                    ///< time step [s]; 0 = safety_factor x estimate
+    double safety_factor = 0.8;       ///< [-]
+    long sample_every = 200;          ///< time-series sample interval [steps]
+    long settle_steps = 2000;         ///< settling after the vessel is removed [steps]
+};
+
+struct OutputControl {
+    double snapshot_every_travel = 0;       ///< snapshots every this much travel [m]; 0 = none
+    std::vector<double> snapshot_travels;   ///< and at these travels [m]
+};
+
+struct CaseSpec {
+    std::string path;  ///< the file it came from
+    std::string text;  ///< the file's text, stored verbatim in the history
+    std::string name;
+    // Grain.
+    PackingParams packing;
+    std::string packing_file;            ///< a ball list to use instead of packing one
+    AxisMap packing_axes = AxisMap::Identity;
+    double rotation_deg = 0;             ///< rotate the packing about z before loading [deg]
+    // Material.
+    Material material;
+    double installation_gap = 2e-6;      ///< bond installation gap [m]
+    double damping = 0.7;                ///< local damping [-]
+    std::vector<LoadingWall> walls;
+    RunControl run;
+    OutputControl output;
+    /// Index of the top wall (the one nearest 90 deg): its force is the case's load.
+    int top_wall() const;
+};
+
+/// Parse and check a case file.
+CaseSpec read_case(const std::string& path);
+/// Parse and check case text; `path` is used in messages and to resolve relative file keys.
+CaseSpec parse_case(const std::string& text, const std::string& path);
+
+std::string to_string(ContactKind k);
+
+}  // namespace fragkit

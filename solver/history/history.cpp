@@ -1,0 +1,528 @@
+// HDF5 reading and writing of the fracture history (C API; schema in docs/history-format.md).
+#include "history.h"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+namespace fragkit {
+namespace {
+
+// Owns one HDF5 identifier and closes it with the right function.
+class Handle {
+public:
+    Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    ~Handle() {
+        if (id_ >= 0) close_(id_);
+    }
+    operator hid_t() const { return id_; }
+    bool ok() const { return id_ >= 0; }
+
+private:
+    hid_t id_;
+    herr_t (*close_)(hid_t);
+};
+
+// ---- writing -------------------------------------------------------------------------------
+
+struct Writer {
+    std::string path;
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw HistoryError(path + ": cannot write the history: " + what);
+    }
+
+    void dataset(hid_t loc, const char* name, hid_t type, std::vector<hsize_t> dims,
+                 const void* data) const {
+        Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                     H5Sclose);
+        Handle set(H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Dclose);
+        if (!set.ok()) fail(std::string("dataset ") + name);
+        hsize_t count = 1;
+        for (hsize_t d : dims) count *= d;
+        if (count > 0 && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+            fail(std::string("dataset ") + name);
+    }
+    template <class T>
+    void column(hid_t loc, const char* name, hid_t type, const std::vector<T>& v) const {
+        dataset(loc, name, type, {v.size()}, v.data());
+    }
+    void matrix3(hid_t loc, const char* name, const Eigen::Matrix3Xd& m) const {
+        // Column-major 3 x N is row-major N x 3: the layout h5py users expect.
+        dataset(loc, name, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(m.cols()), 3}, m.data());
+    }
+    void attr(hid_t loc, const char* name, double v) const {
+        Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+        Handle a(H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Aclose);
+        if (!a.ok() || H5Awrite(a, H5T_NATIVE_DOUBLE, &v) < 0) fail(name);
+    }
+    void attr_int(hid_t loc, const char* name, long long v) const {
+        Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+        Handle a(H5Acreate2(loc, name, H5T_NATIVE_LLONG, space, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Aclose);
+        if (!a.ok() || H5Awrite(a, H5T_NATIVE_LLONG, &v) < 0) fail(name);
+    }
+    void attr_vec(hid_t loc, const char* name, const Vec3& v) const {
+        const hsize_t three = 3;
+        Handle space(H5Screate_simple(1, &three, nullptr), H5Sclose);
+        Handle a(H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Aclose);
+        if (!a.ok() || H5Awrite(a, H5T_NATIVE_DOUBLE, v.data()) < 0) fail(name);
+    }
+    void attr_str(hid_t loc, const char* name, const std::string& s) const {
+        Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+        H5Tset_size(type, std::max<std::size_t>(s.size(), 1));
+        H5Tset_strpad(type, H5T_STR_NULLPAD);
+        Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+        Handle a(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+        const std::string padded = s.empty() ? std::string(1, '\0') : s;
+        if (!a.ok() || H5Awrite(a, type, padded.data()) < 0) fail(name);
+    }
+    hid_t group(hid_t loc, const char* name) const {
+        const hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        if (g < 0) fail(std::string("group ") + name);
+        return g;
+    }
+};
+
+void write_material(const Writer& w, hid_t g, const History& h) {
+    const Material& m = h.material;
+    w.attr(g, "contact_modulus", m.contact.effective_modulus);
+    w.attr(g, "contact_stiffness_ratio", m.contact.stiffness_ratio);
+    w.attr(g, "friction", m.contact.friction);
+    w.attr(g, "wall_modulus", m.wall_contact.effective_modulus);
+    w.attr(g, "bond_modulus", m.bond.effective_modulus);
+    w.attr(g, "bond_stiffness_ratio", m.bond.stiffness_ratio);
+    w.attr(g, "bond_tensile_strength", m.bond.tensile_strength);
+    w.attr(g, "bond_cohesion", m.bond.cohesion);
+    w.attr(g, "bond_friction_angle", m.bond.friction_angle);
+    w.attr(g, "bond_radius_multiplier", m.bond.radius_multiplier);
+    w.attr(g, "moment_factor", m.bond.moment_factor);
+    w.attr(g, "installation_gap", h.installation_gap);
+    w.attr(g, "damping", h.damping);
+}
+
+void write_file(const History& h, const std::string& path) {
+    Writer w{path};
+    Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) w.fail("cannot create the file");
+    w.attr_str(file, "format", "fragkit-history");
+    w.attr_int(file, "format_version", kHistoryFormatVersion);
+    w.attr_str(file, "fragkit_version", h.fragkit_version);
+    w.attr_str(file, "case_name", h.case_name);
+    w.attr_str(file, "units", "SI: m, kg, s, N, Pa");
+    w.attr_int(file, "seed", static_cast<long long>(h.seed));
+    w.attr_int(file, "top_wall", h.top_wall);
+    w.attr_str(file, "case_text", h.case_text);
+    {
+        Handle g(w.group(file, "material"), H5Gclose);
+        write_material(w, g, h);
+    }
+    {
+        Handle g(w.group(file, "balls"), H5Gclose);
+        w.column(g, "radius", H5T_NATIVE_DOUBLE,
+                 std::vector<double>(h.radius.data(), h.radius.data() + h.radius.size()));
+        w.column(g, "mass", H5T_NATIVE_DOUBLE,
+                 std::vector<double>(h.mass.data(), h.mass.data() + h.mass.size()));
+        w.matrix3(g, "x0", h.x0);
+    }
+    {
+        Handle g(w.group(file, "bonds"), H5Gclose);
+        std::vector<int> pairs;
+        for (int b = 0; b < h.bonds(); ++b) {
+            pairs.push_back(h.bond_i[b]);
+            pairs.push_back(h.bond_j[b]);
+        }
+        w.dataset(g, "pairs", H5T_NATIVE_INT, {static_cast<hsize_t>(h.bonds()), 2}, pairs.data());
+    }
+    {
+        Handle g(w.group(file, "walls"), H5Gclose);
+        w.attr_int(g, "count", static_cast<long long>(h.walls.size()));
+        for (std::size_t k = 0; k < h.walls.size(); ++k) {
+            const WallRecord& r = h.walls[k];
+            Handle wg(w.group(g, std::to_string(k).c_str()), H5Gclose);
+            w.attr_str(wg, "name", r.name);
+            w.attr_str(wg, "kind", r.kind);
+            w.attr(wg, "angle_deg", r.angle_deg);
+            w.attr_vec(wg, "normal", r.normal);
+            w.attr_vec(wg, "point", r.point);
+            w.attr(wg, "radius", r.radius);
+            w.attr_vec(wg, "velocity", r.velocity);
+        }
+    }
+    {
+        Handle g(w.group(file, "series"), H5Gclose);
+        const hsize_t t = h.series.size(), nw = h.walls.size();
+        std::vector<long long> step;
+        std::vector<double> time, ke, ubf, travel, force, fvec;
+        std::vector<int> bt, bs;
+        for (const SeriesRow& r : h.series) {
+            step.push_back(r.step);
+            time.push_back(r.time);
+            ke.push_back(r.kinetic_energy);
+            ubf.push_back(r.unbalanced_ratio);
+            bt.push_back(r.broken_tensile);
+            bs.push_back(r.broken_shear);
+            for (hsize_t k = 0; k < nw; ++k) {
+                travel.push_back(r.travel.at(k));
+                force.push_back(r.force.at(k));
+                for (int d = 0; d < 3; ++d) fvec.push_back(r.force_vector.at(k)[d]);
+            }
+        }
+        w.column(g, "step", H5T_NATIVE_LLONG, step);
+        w.column(g, "time", H5T_NATIVE_DOUBLE, time);
+        w.column(g, "kinetic_energy", H5T_NATIVE_DOUBLE, ke);
+        w.column(g, "unbalanced_ratio", H5T_NATIVE_DOUBLE, ubf);
+        w.column(g, "broken_tensile", H5T_NATIVE_INT, bt);
+        w.column(g, "broken_shear", H5T_NATIVE_INT, bs);
+        w.dataset(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw}, travel.data());
+        w.dataset(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw}, force.data());
+        w.dataset(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3}, fvec.data());
+    }
+    {
+        Handle g(w.group(file, "events"), H5Gclose);
+        std::vector<long long> step;
+        std::vector<double> time, sigma, tau;
+        std::vector<int> bond, bi, bj;
+        std::vector<unsigned char> mode;
+        Eigen::Matrix3Xd point(3, h.events.size()), normal(3, h.events.size());
+        for (std::size_t k = 0; k < h.events.size(); ++k) {
+            const BondBreakEvent& e = h.events[k];
+            step.push_back(e.step);
+            time.push_back(e.time);
+            bond.push_back(e.bond);
+            bi.push_back(e.ball_i);
+            bj.push_back(e.ball_j);
+            mode.push_back(static_cast<unsigned char>(e.mode));
+            sigma.push_back(e.sigma);
+            tau.push_back(e.tau);
+            point.col(k) = e.point;
+            normal.col(k) = e.normal;
+        }
+        w.column(g, "step", H5T_NATIVE_LLONG, step);
+        w.column(g, "time", H5T_NATIVE_DOUBLE, time);
+        w.column(g, "bond", H5T_NATIVE_INT, bond);
+        w.column(g, "ball_i", H5T_NATIVE_INT, bi);
+        w.column(g, "ball_j", H5T_NATIVE_INT, bj);
+        w.column(g, "mode", H5T_NATIVE_UCHAR, mode);
+        w.column(g, "sigma", H5T_NATIVE_DOUBLE, sigma);
+        w.column(g, "tau", H5T_NATIVE_DOUBLE, tau);
+        w.matrix3(g, "point", point);
+        w.matrix3(g, "normal", normal);
+    }
+    {
+        Handle g(w.group(file, "snapshots"), H5Gclose);
+        w.attr_int(g, "count", static_cast<long long>(h.snapshots.size()));
+        for (std::size_t k = 0; k < h.snapshots.size(); ++k) {
+            const Snapshot& s = h.snapshots[k];
+            char name[32];
+            std::snprintf(name, sizeof name, "%04zu", k);
+            Handle sg(w.group(g, name), H5Gclose);
+            w.attr_str(sg, "label", s.label);
+            w.attr_int(sg, "step", s.step);
+            w.attr(sg, "time", s.time);
+            w.attr(sg, "load", s.load);
+            w.attr(sg, "travel", s.travel);
+            w.matrix3(sg, "x", s.x);
+            w.column(sg, "intact", H5T_NATIVE_UCHAR, s.intact);
+            w.matrix3(sg, "wall_points", s.wall_points);
+            w.column(sg, "contact_wall", H5T_NATIVE_INT, s.contact_wall);
+            w.column(sg, "contact_ball", H5T_NATIVE_INT, s.contact_ball);
+            w.matrix3(sg, "contact_point", s.contact_point);
+            w.matrix3(sg, "contact_force", s.contact_force);
+        }
+    }
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
+}
+
+// ---- reading -------------------------------------------------------------------------------
+
+struct Reader {
+    std::string path;
+
+    [[noreturn]] void fail(const std::string& what) const { throw HistoryError(path + ": " + what); }
+
+    std::vector<hsize_t> dims(hid_t loc, const char* name, hid_t* out_set = nullptr) const {
+        if (H5Lexists(loc, name, H5P_DEFAULT) <= 0)
+            fail(std::string("missing dataset '") + name + "' (not a complete fragkit history)");
+        const hid_t set = H5Dopen2(loc, name, H5P_DEFAULT);
+        if (set < 0) fail(std::string("cannot open dataset '") + name + "'");
+        Handle space(H5Dget_space(set), H5Sclose);
+        std::vector<hsize_t> d(std::max(H5Sget_simple_extent_ndims(space), 0));
+        H5Sget_simple_extent_dims(space, d.data(), nullptr);
+        if (out_set) *out_set = set;
+        else H5Dclose(set);
+        return d;
+    }
+
+    template <class T>
+    std::vector<T> read(hid_t loc, const char* name, hid_t type, std::vector<hsize_t> expect) const {
+        hid_t raw = -1;
+        const std::vector<hsize_t> d = dims(loc, name, &raw);
+        Handle set(raw, H5Dclose);
+        if (d.size() != expect.size())
+            fail(std::string("dataset '") + name + "' has " + std::to_string(d.size()) +
+                 " dimensions, expected " + std::to_string(expect.size()));
+        hsize_t count = 1;
+        for (std::size_t k = 0; k < d.size(); ++k) {
+            if (expect[k] != 0 && d[k] != expect[k])
+                fail(std::string("dataset '") + name + "' has shape mismatch in dimension " +
+                     std::to_string(k) + ": " + std::to_string(d[k]) + " instead of " +
+                     std::to_string(expect[k]));
+            count *= d[k];
+        }
+        std::vector<T> out(count);
+        if (count > 0 && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+            fail(std::string("dataset '") + name + "' is corrupted (read failed)");
+        return out;
+    }
+
+    Eigen::Matrix3Xd matrix3(hid_t loc, const char* name, hsize_t rows) const {
+        const std::vector<double> v = read<double>(loc, name, H5T_NATIVE_DOUBLE, {rows, 3});
+        const hsize_t n = v.size() / 3;
+        Eigen::Matrix3Xd m(3, n);
+        std::copy(v.begin(), v.end(), m.data());
+        return m;
+    }
+
+    hsize_t length(hid_t loc, const char* name) const {
+        const auto d = dims(loc, name);
+        return d.empty() ? 0 : d[0];
+    }
+
+    bool has_attr(hid_t loc, const char* name) const { return H5Aexists(loc, name) > 0; }
+
+    double attr(hid_t loc, const char* name) const {
+        if (!has_attr(loc, name)) fail(std::string("missing attribute '") + name + "'");
+        Handle a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+        double v = 0;
+        if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0) fail(std::string("bad attribute ") + name);
+        return v;
+    }
+    long long attr_int(hid_t loc, const char* name) const {
+        if (!has_attr(loc, name)) fail(std::string("missing attribute '") + name + "'");
+        Handle a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+        long long v = 0;
+        if (H5Aread(a, H5T_NATIVE_LLONG, &v) < 0) fail(std::string("bad attribute ") + name);
+        return v;
+    }
+    Vec3 attr_vec(hid_t loc, const char* name) const {
+        if (!has_attr(loc, name)) fail(std::string("missing attribute '") + name + "'");
+        Handle a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+        Vec3 v;
+        if (H5Aread(a, H5T_NATIVE_DOUBLE, v.data()) < 0) fail(std::string("bad attribute ") + name);
+        return v;
+    }
+    std::string attr_str(hid_t loc, const char* name) const {
+        if (!has_attr(loc, name)) fail(std::string("missing attribute '") + name + "'");
+        Handle a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+        Handle type(H5Aget_type(a), H5Tclose);
+        if (H5Tget_class(type) != H5T_STRING) fail(std::string("attribute ") + name + " is not text");
+        const std::size_t n = H5Tget_size(type);
+        std::string s(n, '\0');
+        if (H5Aread(a, type, s.data()) < 0) fail(std::string("bad attribute ") + name);
+        s.resize(std::strlen(s.c_str()));
+        return s;
+    }
+    hid_t group(hid_t loc, const char* name) const {
+        if (H5Lexists(loc, name, H5P_DEFAULT) <= 0)
+            fail(std::string("missing group '") + name + "' (not a complete fragkit history)");
+        const hid_t g = H5Gopen2(loc, name, H5P_DEFAULT);
+        if (g < 0) fail(std::string("cannot open group '") + name + "'");
+        return g;
+    }
+};
+
+}  // namespace
+
+int History::peak_row() const {
+    int best = -1;
+    for (std::size_t r = 0; r < series.size(); ++r)
+        if (best < 0 || series[r].force[top_wall] > series[best].force[top_wall])
+            best = static_cast<int>(r);
+    return best;
+}
+
+const Snapshot* History::snapshot(const std::string& label) const {
+    const Snapshot* found = nullptr;
+    for (const Snapshot& s : snapshots)
+        if (s.label == label) found = &s;
+    return found;
+}
+
+void write_history(const History& h, const std::string& path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as exceptions
+    const std::string tmp = path + ".tmp";
+    write_file(h, tmp);
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw HistoryError(path + ": cannot replace the history: " + ec.message());
+}
+
+History read_history(const std::string& path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    Reader r{path};
+    if (!std::filesystem::exists(path)) r.fail("no such file");
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+        r.fail("not an HDF5 file (or truncated): not a fragkit history");
+    Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) r.fail("cannot open the HDF5 file (truncated or corrupted?)");
+    if (!r.has_attr(file, "format") || r.attr_str(file, "format") != "fragkit-history")
+        r.fail("an HDF5 file, but not a fragkit history (no format = \"fragkit-history\")");
+    const long long version = r.attr_int(file, "format_version");
+    if (version != kHistoryFormatVersion)
+        r.fail("history format version " + std::to_string(version) + "; this fragkit reads " +
+               "version " + std::to_string(kHistoryFormatVersion));
+    History h;
+    h.path = path;
+    h.fragkit_version = r.attr_str(file, "fragkit_version");
+    h.case_name = r.attr_str(file, "case_name");
+    h.case_text = r.attr_str(file, "case_text");
+    h.seed = static_cast<std::uint64_t>(r.attr_int(file, "seed"));
+    h.top_wall = static_cast<int>(r.attr_int(file, "top_wall"));
+    {
+        Handle g(r.group(file, "material"), H5Gclose);
+        Material& m = h.material;
+        m.contact.effective_modulus = r.attr(g, "contact_modulus");
+        m.contact.stiffness_ratio = r.attr(g, "contact_stiffness_ratio");
+        m.contact.friction = r.attr(g, "friction");
+        m.wall_contact = m.contact;
+        m.wall_contact.effective_modulus = r.attr(g, "wall_modulus");
+        m.bond.effective_modulus = r.attr(g, "bond_modulus");
+        m.bond.stiffness_ratio = r.attr(g, "bond_stiffness_ratio");
+        m.bond.tensile_strength = r.attr(g, "bond_tensile_strength");
+        m.bond.cohesion = r.attr(g, "bond_cohesion");
+        m.bond.friction_angle = r.attr(g, "bond_friction_angle");
+        m.bond.radius_multiplier = r.attr(g, "bond_radius_multiplier");
+        m.bond.moment_factor = r.attr(g, "moment_factor");
+        h.installation_gap = r.attr(g, "installation_gap");
+        h.damping = r.attr(g, "damping");
+    }
+    hsize_t n = 0, nb = 0;
+    {
+        Handle g(r.group(file, "balls"), H5Gclose);
+        n = r.length(g, "radius");
+        const auto rad = r.read<double>(g, "radius", H5T_NATIVE_DOUBLE, {n});
+        const auto mass = r.read<double>(g, "mass", H5T_NATIVE_DOUBLE, {n});
+        h.radius = Eigen::Map<const Eigen::VectorXd>(rad.data(), n);
+        h.mass = Eigen::Map<const Eigen::VectorXd>(mass.data(), n);
+        h.x0 = r.matrix3(g, "x0", n);
+    }
+    {
+        Handle g(r.group(file, "bonds"), H5Gclose);
+        nb = r.length(g, "pairs");
+        const auto pairs = r.read<int>(g, "pairs", H5T_NATIVE_INT, {nb, 2});
+        for (hsize_t b = 0; b < nb; ++b) {
+            const int i = pairs[2 * b], j = pairs[2 * b + 1];
+            if (i < 0 || j < 0 || i >= static_cast<int>(n) || j >= static_cast<int>(n))
+                r.fail("bond " + std::to_string(b) + " names a ball that does not exist");
+            h.bond_i.push_back(i);
+            h.bond_j.push_back(j);
+        }
+    }
+    hsize_t nw = 0;
+    {
+        Handle g(r.group(file, "walls"), H5Gclose);
+        nw = static_cast<hsize_t>(r.attr_int(g, "count"));
+        for (hsize_t k = 0; k < nw; ++k) {
+            Handle wg(r.group(g, std::to_string(k).c_str()), H5Gclose);
+            WallRecord w;
+            w.name = r.attr_str(wg, "name");
+            w.kind = r.attr_str(wg, "kind");
+            w.angle_deg = r.attr(wg, "angle_deg");
+            w.normal = r.attr_vec(wg, "normal");
+            w.point = r.attr_vec(wg, "point");
+            w.radius = r.attr(wg, "radius");
+            w.velocity = r.attr_vec(wg, "velocity");
+            h.walls.push_back(w);
+        }
+        if (h.top_wall < 0 || (nw > 0 && h.top_wall >= static_cast<int>(nw)))
+            r.fail("top_wall names a wall that does not exist");
+    }
+    {
+        Handle g(r.group(file, "series"), H5Gclose);
+        const hsize_t t = r.length(g, "step");
+        const auto step = r.read<long long>(g, "step", H5T_NATIVE_LLONG, {t});
+        const auto time = r.read<double>(g, "time", H5T_NATIVE_DOUBLE, {t});
+        const auto ke = r.read<double>(g, "kinetic_energy", H5T_NATIVE_DOUBLE, {t});
+        const auto ubf = r.read<double>(g, "unbalanced_ratio", H5T_NATIVE_DOUBLE, {t});
+        const auto bt = r.read<int>(g, "broken_tensile", H5T_NATIVE_INT, {t});
+        const auto bs = r.read<int>(g, "broken_shear", H5T_NATIVE_INT, {t});
+        const auto travel = r.read<double>(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw});
+        const auto force = r.read<double>(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw});
+        const auto fvec = r.read<double>(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3});
+        for (hsize_t k = 0; k < t; ++k) {
+            SeriesRow row;
+            row.step = step[k];
+            row.time = time[k];
+            row.kinetic_energy = ke[k];
+            row.unbalanced_ratio = ubf[k];
+            row.broken_tensile = bt[k];
+            row.broken_shear = bs[k];
+            for (hsize_t w = 0; w < nw; ++w) {
+                row.travel.push_back(travel[k * nw + w]);
+                row.force.push_back(force[k * nw + w]);
+                row.force_vector.emplace_back(fvec[(k * nw + w) * 3], fvec[(k * nw + w) * 3 + 1],
+                                              fvec[(k * nw + w) * 3 + 2]);
+            }
+            h.series.push_back(std::move(row));
+        }
+    }
+    {
+        Handle g(r.group(file, "events"), H5Gclose);
+        const hsize_t e = r.length(g, "step");
+        const auto step = r.read<long long>(g, "step", H5T_NATIVE_LLONG, {e});
+        const auto time = r.read<double>(g, "time", H5T_NATIVE_DOUBLE, {e});
+        const auto bond = r.read<int>(g, "bond", H5T_NATIVE_INT, {e});
+        const auto bi = r.read<int>(g, "ball_i", H5T_NATIVE_INT, {e});
+        const auto bj = r.read<int>(g, "ball_j", H5T_NATIVE_INT, {e});
+        const auto mode = r.read<unsigned char>(g, "mode", H5T_NATIVE_UCHAR, {e});
+        const auto sigma = r.read<double>(g, "sigma", H5T_NATIVE_DOUBLE, {e});
+        const auto tau = r.read<double>(g, "tau", H5T_NATIVE_DOUBLE, {e});
+        const Eigen::Matrix3Xd point = r.matrix3(g, "point", e);
+        const Eigen::Matrix3Xd normal = r.matrix3(g, "normal", e);
+        for (hsize_t k = 0; k < e; ++k) {
+            if (bond[k] < 0 || bond[k] >= static_cast<int>(nb))
+                r.fail("event " + std::to_string(k) + " names a bond that does not exist");
+            if (mode[k] != 1 && mode[k] != 2)
+                r.fail("event " + std::to_string(k) + " has an unknown break mode");
+            h.events.push_back({step[k], time[k], bond[k], bi[k], bj[k],
+                                static_cast<BondState>(mode[k]), point.col(k), normal.col(k),
+                                sigma[k], tau[k]});
+        }
+    }
+    {
+        Handle g(r.group(file, "snapshots"), H5Gclose);
+        const long long count = r.attr_int(g, "count");
+        for (long long k = 0; k < count; ++k) {
+            char name[32];
+            std::snprintf(name, sizeof name, "%04lld", k);
+            Handle sg(r.group(g, name), H5Gclose);
+            Snapshot s;
+            s.label = r.attr_str(sg, "label");
+            s.step = r.attr_int(sg, "step");
+            s.time = r.attr(sg, "time");
+            s.load = r.attr(sg, "load");
+            s.travel = r.attr(sg, "travel");
+            s.x = r.matrix3(sg, "x", n);
+            s.intact = r.read<unsigned char>(sg, "intact", H5T_NATIVE_UCHAR, {nb});
+            s.wall_points = r.matrix3(sg, "wall_points", nw);
+            const hsize_t kc = r.length(sg, "contact_ball");
+            s.contact_wall = r.read<int>(sg, "contact_wall", H5T_NATIVE_INT, {kc});
+            s.contact_ball = r.read<int>(sg, "contact_ball", H5T_NATIVE_INT, {kc});
+            s.contact_point = r.matrix3(sg, "contact_point", kc);
+            s.contact_force = r.matrix3(sg, "contact_force", kc);
+            h.snapshots.push_back(std::move(s));
+        }
+    }
+    return h;
+}
+
+}  // namespace fragkit

@@ -1,0 +1,115 @@
+// The fracture history: everything a post-run tool needs, in one HDF5 file whose schema is
+// documented in docs/history-format.md. This module is its only owner: the run writes through
+// HistoryWriter, analysis and render read through read_history().
+//
+// Crash safety: the writer holds the history in memory and each flush writes a complete file
+// beside the target, then renames it over the target. A rename is atomic, so a run killed at
+// any instant leaves the file of its last flush, whole and readable (HDF5's own appends give
+// no such guarantee without SWMR, which h5py and h5dump cannot read after a crash).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "solver/events.h"
+#include "solver/simulation.h"
+
+namespace fragkit {
+
+inline constexpr int kHistoryFormatVersion = 1;
+inline constexpr const char* kFragkitVersion = "0.1.0";
+
+/// A history that cannot be read: names the file and what is wrong.
+class HistoryError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct WallRecord {
+    std::string name;
+    std::string kind;      ///< plate | cylinder | linear | plane | tube ...
+    double angle_deg = 0;  ///< position in the x-y plane [deg]
+    Vec3 normal{0, 0, 1};  ///< unit direction from the wall toward the grain
+    Vec3 point{0, 0, 0};   ///< initial point (plate) or axis point (cylinder) [m]
+    double radius = 0;     ///< cylinder radius [m]; 0 for a plate
+    Vec3 velocity{0, 0, 0};  ///< [m/s]
+};
+
+/// One row of the time series.
+struct SeriesRow {
+    long step = 0;
+    double time = 0;                 ///< [s]
+    std::vector<double> travel;      ///< per wall, along its normal [m]
+    std::vector<double> force;       ///< per wall, normal force, compression + [N]
+    std::vector<Vec3> force_vector;  ///< per wall, on the balls [N]
+    int broken_tensile = 0;
+    int broken_shear = 0;
+    double kinetic_energy = 0;       ///< [J]
+    double unbalanced_ratio = 0;     ///< [-]
+};
+
+/// The state at one instant.
+struct Snapshot {
+    std::string label;  ///< start | peak | end | interval
+    long step = 0;
+    double time = 0;    ///< [s]
+    double load = 0;    ///< top-wall normal force [N]
+    double travel = 0;  ///< top-wall travel [m]
+    Eigen::Matrix3Xd x;               ///< ball centres [m]
+    std::vector<std::uint8_t> intact; ///< per bond: 1 intact, 0 broken
+    Eigen::Matrix3Xd wall_points;     ///< each wall's current point [m]
+    // Every active ball-wall contact (for the criteria: contact points and forces).
+    std::vector<int> contact_wall, contact_ball;
+    Eigen::Matrix3Xd contact_point;   ///< [m]
+    Eigen::Matrix3Xd contact_force;   ///< force of the wall on the ball [N]
+};
+
+struct History {
+    std::string path;  ///< where it was read from (empty when built in memory)
+    // Metadata.
+    std::string case_name, case_text, fragkit_version = kFragkitVersion;
+    std::uint64_t seed = 0;
+    int top_wall = 0;
+    Material material;
+    double installation_gap = 0, damping = 0;
+    std::vector<WallRecord> walls;
+    // The specimen at installation.
+    Eigen::VectorXd radius, mass;  ///< [m], [kg]
+    Eigen::Matrix3Xd x0;           ///< [m]
+    std::vector<int> bond_i, bond_j;
+    // Time series, events, snapshots.
+    std::vector<SeriesRow> series;
+    std::vector<BondBreakEvent> events;
+    std::vector<Snapshot> snapshots;
+
+    int balls() const { return static_cast<int>(radius.size()); }
+    int bonds() const { return static_cast<int>(bond_i.size()); }
+    /// Series row with the largest top-wall force (-1 if the series is empty).
+    int peak_row() const;
+    /// Snapshot with this label (the last one if several), or nullptr.
+    const Snapshot* snapshot(const std::string& label) const;
+};
+
+/// Write the whole history to `path` atomically (temporary file + rename).
+void write_history(const History& h, const std::string& path);
+
+/// Read a history; throws HistoryError("FILE: what is wrong") for anything that is not a
+/// complete history of a supported format version.
+History read_history(const std::string& path);
+
+/// Incremental writing for a run: keeps the history and rewrites the file on flush().
+class HistoryWriter {
+public:
+    HistoryWriter(std::string path, History header) : path_(std::move(path)), h_(std::move(header)) {}
+    History& history() { return h_; }
+    void flush() { write_history(h_, path_); }
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+    History h_;
+};
+
+}  // namespace fragkit

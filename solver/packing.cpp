@@ -1,0 +1,205 @@
+#include "packing.h"
+
+#include <chrono>
+#include <random>
+
+#include "neighbors.h"
+
+namespace fragkit {
+namespace {
+
+std::vector<WallDef> vessel(const PackingParams& p) {
+    std::vector<WallDef> walls;
+    auto plane = [&](const char* name, const Vec3& point, const Vec3& normal) {
+        WallDef w;
+        w.name = name;
+        w.point = point;
+        w.normal = normal;
+        walls.push_back(w);
+    };
+    const double h = p.height / 2, a = p.diameter / 2;
+    switch (p.shape) {
+        case GrainShape::Cylinder: {
+            WallDef tube;
+            tube.name = "vessel_side";
+            tube.kind = WallKind::Tube;
+            tube.radius = a;
+            walls.push_back(tube);
+            plane("vessel_bottom", Vec3(0, 0, -h), Vec3(0, 0, 1));
+            plane("vessel_top", Vec3(0, 0, h), Vec3(0, 0, -1));
+            break;
+        }
+        case GrainShape::Box:
+            for (int d = 0; d < 3; ++d)
+                for (int s : {-1, 1}) {
+                    Vec3 n = Vec3::Zero();
+                    n[d] = -s;
+                    plane("vessel_face", -n * (d == 2 ? h : a), n);
+                }
+            break;
+        case GrainShape::Sphere: {
+            WallDef shell;
+            shell.name = "vessel";
+            shell.kind = WallKind::Shell;
+            shell.radius = a;
+            walls.push_back(shell);
+            break;
+        }
+    }
+    return walls;
+}
+
+// A uniform random point inside the vessel, at least `inset` from its surface.
+Vec3 random_point(const PackingParams& p, double inset, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double a = p.diameter / 2 - inset, h = p.height / 2 - inset;
+    for (;;) {
+        const Vec3 q(u(rng), u(rng), u(rng));
+        switch (p.shape) {
+            case GrainShape::Cylinder:
+                if (q.head<2>().squaredNorm() <= 1.0) return Vec3(a * q.x(), a * q.y(), h * q.z());
+                break;
+            case GrainShape::Box:
+                return Vec3(a * q.x(), a * q.y(), h * q.z());
+            case GrainShape::Sphere:
+                if (q.squaredNorm() <= 1.0) return a * q;
+                break;
+        }
+    }
+}
+
+struct OverlapStats {
+    double mean = 0;      // over touching ball-ball pairs [m]
+    double coordination = 0;
+};
+
+OverlapStats overlap_stats(const Simulation& sim) {
+    OverlapStats s;
+    int touching = 0;
+    for (int c = 0; c < sim.contacts.size(); ++c) {
+        const int i = sim.contacts.i[c], j = sim.contacts.j[c];
+        const double overlap = sim.balls.radius[i] + sim.balls.radius[j] -
+                               (sim.balls.x.col(j) - sim.balls.x.col(i)).norm();
+        if (overlap > 0) {
+            s.mean += overlap;
+            ++touching;
+        }
+    }
+    if (touching) s.mean /= touching;
+    s.coordination = 2.0 * touching / sim.balls.size();
+    return s;
+}
+
+}  // namespace
+
+double vessel_volume(const PackingParams& p) {
+    const double a = p.diameter / 2;
+    switch (p.shape) {
+        case GrainShape::Cylinder: return kPi * a * a * p.height;
+        case GrainShape::Box: return p.diameter * p.diameter * p.height;
+        case GrainShape::Sphere: return 4.0 / 3.0 * kPi * a * a * a;
+    }
+    return 0;
+}
+
+Packing make_packing(const PackingParams& params, const LinearContact::Params& contact,
+                     const PackingProgress& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::mt19937_64 rng(params.seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const double r0 = params.ball_radius, spread = params.radius_spread;
+    // Mean ball volume for radii uniform in r0 (1 +/- spread): E[r^3] over that interval.
+    const double lo = r0 * (1 - spread), hi = r0 * (1 + spread);
+    const double mean_r3 = spread > 0 ? (std::pow(hi, 4) - std::pow(lo, 4)) / (4 * (hi - lo))
+                                      : r0 * r0 * r0;
+    const int n = static_cast<int>(std::lround((1.0 - params.porosity) * vessel_volume(params) /
+                                               (4.0 / 3.0 * kPi * mean_r3)));
+    FRAGKIT_ASSERT(n > 0);
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    for (int k = 0; k < n; ++k) {
+        const double r = lo + (hi - lo) * u01(rng);
+        radii.push_back(r);
+        centres.push_back(random_point(params, r, rng));
+    }
+    {
+        const std::vector<int> order = spatial_order(centres, 2 * r0);
+        std::vector<Vec3> c2;
+        std::vector<double> r2;
+        for (int k : order) {
+            c2.push_back(centres[k]);
+            r2.push_back(radii[k]);
+        }
+        centres.swap(c2);
+        radii.swap(r2);
+    }
+
+    // Frictionless during genesis, so the balls slide into a dense arrangement.
+    Material m;
+    m.contact = contact;
+    m.contact.friction = 0.0;
+    m.wall_contact = m.contact;
+    SolverParams sp;
+    sp.damping = 0.7;
+    Simulation sim(Particles::make(centres, radii, params.density), Bonds{}, vessel(params), m, sp);
+
+    // Calm: short bursts of cycling, each followed by zeroing every velocity (PFC's "calm"),
+    // until the overlaps stop changing; then the radius servo. A grow/shrink by a factor
+    // (1 + e) changes each touching pair's overlap by about 2 R e.
+    constexpr int kBurst = 10;
+    long cycles = 0;
+    double scale = 1.0;
+    const char* phase = "calm";
+    double last_mean = std::numeric_limits<double>::infinity();
+    int settled = 0;
+    OverlapStats stats;
+    while (cycles < params.max_cycles) {
+        sim.advance(kBurst);
+        cycles += kBurst;
+        sim.balls.v.setZero();
+        sim.balls.w.setZero();
+        if (cycles % 200 != 0) continue;
+        stats = overlap_stats(sim);
+        if (progress) progress(cycles, phase, stats.mean);
+        if (phase[0] == 'c') {
+            // Overlaps decay toward what the vessel allows; move on once they stall.
+            if (stats.mean > 0.98 * last_mean) phase = "servo";
+            last_mean = stats.mean;
+            continue;
+        }
+        // Radius servo: toward the target mean overlap; grow if the packing has come loose.
+        double e = -0.5 * (stats.mean - params.target_overlap) / (2 * r0);
+        if (stats.coordination < 4.0) e = std::max(e, 2e-4);
+        e = std::clamp(e, -2e-3, 2e-3);
+        if (std::abs(stats.mean - params.target_overlap) < 0.1 * params.target_overlap &&
+            stats.coordination >= 4.0) {
+            if (++settled >= 3) break;
+            e = 0;
+        } else {
+            settled = 0;
+        }
+        if (e != 0) {
+            sim.balls.radius *= (1.0 + e);
+            scale *= (1.0 + e);
+        }
+    }
+    Packing out;
+    out.report.balls = n;
+    out.report.cycles = cycles;
+    out.report.mean_overlap = stats.mean;
+    out.report.contact_coordination = stats.coordination;
+    out.report.radius_scale = scale;
+    out.report.unbalanced_ratio = sim.unbalanced_force_ratio();
+    double vb = 0;
+    for (int k = 0; k < n; ++k) {
+        out.centres.push_back(sim.balls.x.col(k));
+        out.radii.push_back(sim.balls.radius[k]);
+        vb += 4.0 / 3.0 * kPi * std::pow(sim.balls.radius[k], 3);
+    }
+    out.report.porosity = 1.0 - vb / vessel_volume(params);
+    out.report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace fragkit

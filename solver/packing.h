@@ -1,0 +1,58 @@
+// Macro-grain genesis, after PFC's "ball distribute" + "calm" (mission.md, packing
+// procedure): balls placed at random with overlaps inside a closed vessel of the grain's shape,
+// cycled with velocities periodically zeroed until dense with small overlaps; a uniform radius
+// servo then brings the mean overlap to a small target (a low confining stress), so that the
+// locked-in forces are tiny when the bonds go in.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "simulation.h"
+
+namespace fragkit {
+
+enum class GrainShape : std::uint8_t { Cylinder, Box, Sphere };
+
+struct PackingParams {
+    GrainShape shape = GrainShape::Cylinder;
+    double diameter = 0.06;         ///< cylinder or sphere diameter, box side along x and y [m]
+    double height = 0.06;           ///< cylinder height, box side along z [m]
+    double ball_radius = 1.5e-3;    ///< [m]
+    double radius_spread = 0.0;     ///< radii uniform in R (1 +/- spread) [-]
+    double density = 2400.0;        ///< [kg/m^3]
+    double porosity = 0.40;         ///< sets the ball count: N = (1 - n) V / v_ball [-]
+    std::uint64_t seed = 1;
+    double target_overlap = 1.5e-7; ///< mean overlap the radius servo aims at [m]
+    int max_cycles = 60000;         ///< limit on calm + servo cycles
+};
+
+struct PackingReport {
+    int balls = 0;
+    double porosity = 0;          ///< 1 - ball volume / vessel volume (overlaps ignored) [-]
+    double contact_coordination = 0;  ///< mean ball-ball contacts per ball [-]
+    double mean_overlap = 0;      ///< over the touching pairs [m]
+    double radius_scale = 1;      ///< final radius / requested radius [-]
+    long cycles = 0;
+    double unbalanced_ratio = 0;
+    double seconds = 0;           ///< wall-clock time [s]
+};
+
+struct Packing {
+    std::vector<Vec3> centres;   ///< [m], spatially ordered (see spatial_order)
+    std::vector<double> radii;   ///< [m]
+    PackingReport report;
+};
+
+/// Progress callback: (cycle, phase name, mean overlap [m]).
+using PackingProgress = std::function<void(long, const char*, double)>;
+
+/// Build a dense packing in the vessel. The same params give the same packing, bit for bit.
+Packing make_packing(const PackingParams& params, const LinearContact::Params& contact,
+                     const PackingProgress& progress = {});
+
+/// Grain volume of the vessel [m^3].
+double vessel_volume(const PackingParams& params);
+
+}  // namespace fragkit

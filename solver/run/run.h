@@ -1,0 +1,58 @@
+// From a case to a fracture history: build the specimen (mission.md's packing procedure),
+// place the loading walls, load it and record everything through the history module.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "solver/case/case.h"
+#include "solver/history/history.h"
+
+namespace fragkit {
+
+/// What a progress display needs, reported about once a second.
+struct RunProgress {
+    long step = 0;
+    double travel = 0;        ///< top-wall travel [m]
+    double load = 0;          ///< top-wall normal force [N]
+    double peak_load = 0;     ///< [N]
+    int broken = 0;
+    double fraction_done = 0; ///< estimate in [0, 1]
+    double elapsed = 0;       ///< wall-clock seconds
+    double unbalanced = 0;
+};
+
+struct RunOptions {
+    std::string history_path;  ///< where the history goes
+    std::function<void(const char*)> on_stage;            ///< "packing", "settling", ...
+    std::function<void(const RunProgress&)> on_progress;  ///< about once a second
+    const std::atomic<bool>* stop = nullptr;  ///< set from a signal handler to stop cleanly
+    double flush_every_seconds = 5.0;
+};
+
+struct WallSummary {
+    std::string name, kind;
+    double angle_deg = 0, peak_force = 0, force_at_peak = 0;
+};
+
+struct RunSummary {
+    std::string case_name, stop_reason;  ///< stop: load_drop | max_travel | interrupted | error
+    double peak_load = 0, travel_at_peak = 0;
+    int broken_tensile = 0, broken_shear = 0, balls = 0, bonds = 0;
+    long steps = 0;
+    double dt = 0, wall_seconds = 0, mean_unbalanced_loading = 0, max_unbalanced_loading = 0;
+    std::vector<WallSummary> walls;
+    PackingReport packing;
+    bool interrupted = false;
+    std::string error;  ///< set when the solver stopped on a problem (stop_reason "error")
+};
+
+/// The grain's balls for a case: a packing made here, or the case's packing file, centred on
+/// the z axis and rotated by rotation_deg. Throws InputError for a bad packing file.
+Packing grain_packing(const CaseSpec& c, const PackingProgress& progress = {});
+
+/// Run the case, writing the history to options.history_path as it goes.
+RunSummary run_case(const CaseSpec& c, const RunOptions& options);
+
+}  // namespace fragkit
