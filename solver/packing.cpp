@@ -151,13 +151,14 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     double scale = 1.0;
     const char* phase = "calm";
     double last_mean = std::numeric_limits<double>::infinity();
-    int settled = 0;
     OverlapStats stats;
     while (cycles < params.max_cycles) {
         sim.advance(kBurst);
         cycles += kBurst;
-        sim.balls.v.setZero();
-        sim.balls.w.setZero();
+        if (phase[0] == 'c') {  // calm; the servo cycles with local damping alone
+            sim.balls.v.setZero();
+            sim.balls.w.setZero();
+        }
         if (cycles % 200 != 0) continue;
         stats = overlap_stats(sim);
         if (progress) progress(cycles, phase, stats.mean);
@@ -167,21 +168,18 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
             last_mean = stats.mean;
             continue;
         }
-        // Radius servo: toward the target mean overlap; grow if the packing has come loose.
-        double e = -0.5 * (stats.mean - params.target_overlap) / (2 * r0);
-        if (stats.coordination < 4.0) e = std::max(e, 2e-4);
-        e = std::clamp(e, -2e-3, 2e-3);
-        if (std::abs(stats.mean - params.target_overlap) < 0.1 * params.target_overlap &&
-            stats.coordination >= 4.0) {
-            if (++settled >= 3) break;
-            e = 0;
-        } else {
-            settled = 0;
+        // Radius servo toward the target mean overlap of the touching pairs.
+        const double e = std::clamp(-1.0 * (stats.mean - params.target_overlap) / (2 * r0),
+                                    -2e-3, 2e-3);
+        // Accept anything from half the target to 20% above it: at such low stress the packing
+        // creeps for a long time before the last few per cent of overlap settle.
+        if (stats.mean > 0.5 * params.target_overlap && stats.mean < 1.2 * params.target_overlap) {
+            // At the target: done once the packing is also in equilibrium.
+            if (sim.unbalanced_force_ratio() < params.max_unbalanced) break;
+            continue;
         }
-        if (e != 0) {
-            sim.balls.radius *= (1.0 + e);
-            scale *= (1.0 + e);
-        }
+        sim.balls.radius *= (1.0 + e);
+        scale *= (1.0 + e);
     }
     Packing out;
     out.report.balls = n;

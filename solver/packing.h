@@ -25,7 +25,8 @@ struct PackingParams {
     double porosity = 0.40;         ///< sets the ball count: N = (1 - n) V / v_ball [-]
     std::uint64_t seed = 1;
     double target_overlap = 1.5e-7; ///< mean overlap the radius servo aims at [m]
-    int max_cycles = 60000;         ///< limit on calm + servo cycles
+    double max_unbalanced = 0.1;    ///< unbalanced force ratio at which it is settled [-]
+    int max_cycles = 40000;         ///< limit on calm + servo cycles
 };
 
 struct PackingReport {

@@ -15,6 +15,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Below this many items a loop runs on one thread: forking costs more than it saves, and on a
+// busy machine a spinning partner thread costs far more.
+constexpr int kParallelMin = 2048;
+
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -70,7 +74,7 @@ void Simulation::compute_bond_forces() {
     const double tan_phi = std::tan(bp.friction_angle);
     const int nb = bonds.size();
     std::vector<BondBreakEvent> broken;
-#pragma omp parallel
+#pragma omp parallel if (nb > kParallelMin)
     {
     // Section and stiffness depend only on the two radii: remember the last pair's, which in a
     // packing of equal balls is every pair's (it saves three divisions a bond).
@@ -152,7 +156,7 @@ void Simulation::compute_contact_forces() {
     const double dt = dt_;
     const LinearContact::Params& cp = material.contact;
     const int nc = contacts.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc > kParallelMin)
     for (int c = 0; c < nc; ++c) {
         const int i = contacts.i[c], j = contacts.j[c];
         const double ri = balls.radius[i], rj = balls.radius[j];
@@ -224,7 +228,7 @@ void Simulation::gather_forces() {
     const Vec3 g = params.gravity;
     const bool gravity = !g.isZero();
     const bool external = balls.f_ext.cols() == n;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (int b = 0; b < n; ++b) {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
         for (const Incidence* inc : {&bond_inc_, &contact_inc_}) {
@@ -259,7 +263,7 @@ void Simulation::integrate() {
         return force - alpha * std::abs(force) * s;
     };
     double max_move2 = max_ball_move2_;
-#pragma omp parallel for schedule(static) reduction(max : max_move2)
+#pragma omp parallel for schedule(static) reduction(max : max_move2) if (n > kParallelMin)
     for (int b = 0; b < n; ++b) {
         if (!balls.fixed[b]) {
             const double im = balls.inv_mass[b], ii = balls.inv_inertia[b];

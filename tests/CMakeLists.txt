@@ -6,7 +6,12 @@ add_executable(fragkit_tests
   solver/contact_law_test.cpp
   solver/dynamics_test.cpp
   solver/neighbors_test.cpp
+  run/case_test.cpp
+  run/history_test.cpp
+  run/run_test.cpp
 )
-target_link_libraries(fragkit_tests PRIVATE fragkit::solver GTest::gtest_main fragkit_warnings)
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_link_libraries(fragkit_tests PRIVATE fragkit::run hdf5::hdf5 GTest::gtest_main
+                      fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,167 @@
+// The fracture history: round trip, and clear errors for files that are not (complete)
+// histories.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "solver/history/history.h"
+
+namespace fragkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / "fragkit_tests";
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+History planted_history() {
+    History h;
+    h.case_name = "planted";
+    h.case_text = "name = \"planted\"\n";
+    h.seed = 42;
+    h.top_wall = 0;
+    h.material.bond.radius_multiplier = 1.6;
+    h.installation_gap = 2e-6;
+    h.damping = 0.7;
+    h.walls = {{"top", "plate", 90, Vec3(0, -1, 0), Vec3(0, 0.03, 0), 0, Vec3(0, -0.01, 0)},
+               {"bottom", "cylinder", 270, Vec3(0, 1, 0), Vec3(0, -0.06, 0), 0.03, Vec3(0, 0.01, 0)}};
+    const int n = 5;
+    h.radius = Eigen::VectorXd::Constant(n, 1.5e-3);
+    h.mass = Eigen::VectorXd::Constant(n, 3.39e-5);
+    h.x0 = Eigen::Matrix3Xd::Random(3, n) * 0.01;
+    h.bond_i = {0, 1, 2};
+    h.bond_j = {1, 2, 3};
+    for (int k = 0; k < 4; ++k) {
+        SeriesRow r;
+        r.step = 100 * k;
+        r.time = 1e-4 * k;
+        r.travel = {1e-5 * k, 1e-5 * k};
+        r.force = {k == 2 ? 500.0 : 100.0 * k, 90.0 * k};  // the peak is row 2
+        r.force_vector = {Vec3(0, -r.force[0], 0), Vec3(0, r.force[1], 0)};
+        r.broken_tensile = k;
+        r.broken_shear = k / 2;
+        r.kinetic_energy = 1e-6 * k;
+        r.unbalanced_ratio = 1e-3;
+        h.series.push_back(r);
+    }
+    h.events.push_back({150, 1.5e-4, 1, 1, 2, BondState::BrokenTensile, Vec3(1, 2, 3),
+                        Vec3(0, 0, 1), 1.31e6, 2e5});
+    h.events.push_back({250, 2.5e-4, 2, 2, 3, BondState::BrokenShear, Vec3(4, 5, 6),
+                        Vec3(1, 0, 0), 1e5, 7.01e6});
+    Snapshot s;
+    s.label = "peak";
+    s.step = 200;
+    s.time = 2e-4;
+    s.load = 500;
+    s.travel = 2e-5;
+    s.x = h.x0 * 1.01;
+    s.intact = {1, 0, 1};
+    s.wall_points = Eigen::Matrix3Xd::Random(3, 2);
+    s.contact_wall = {0, 1};
+    s.contact_ball = {4, 0};
+    s.contact_point = Eigen::Matrix3Xd::Random(3, 2);
+    s.contact_force = Eigen::Matrix3Xd::Random(3, 2);
+    h.snapshots.push_back(s);
+    return h;
+}
+
+TEST(History, RoundTripKeepsEverything) {
+    const History h = planted_history();
+    const std::string path = temp_path("roundtrip.h5");
+    write_history(h, path);
+    EXPECT_FALSE(fs::exists(path + ".tmp"));  // the temporary was renamed over the target
+    const History r = read_history(path);
+    EXPECT_EQ(r.case_name, h.case_name);
+    EXPECT_EQ(r.case_text, h.case_text);
+    EXPECT_EQ(r.seed, 42u);
+    EXPECT_EQ(r.material.bond.radius_multiplier, 1.6);
+    EXPECT_EQ(r.installation_gap, 2e-6);
+    ASSERT_EQ(r.walls.size(), 2u);
+    EXPECT_EQ(r.walls[1].kind, "cylinder");
+    EXPECT_EQ(r.walls[1].radius, 0.03);
+    EXPECT_EQ(r.walls[0].velocity, h.walls[0].velocity);
+    EXPECT_EQ(r.x0, h.x0);  // bitwise
+    EXPECT_EQ(r.radius, h.radius);
+    EXPECT_EQ(r.bond_j, h.bond_j);
+    ASSERT_EQ(r.series.size(), 4u);
+    EXPECT_EQ(r.series[3].force, h.series[3].force);
+    EXPECT_EQ(r.series[3].force_vector[1], h.series[3].force_vector[1]);
+    EXPECT_EQ(r.series[2].broken_shear, 1);
+    EXPECT_EQ(r.peak_row(), 2);
+    ASSERT_EQ(r.events.size(), 2u);
+    EXPECT_EQ(r.events[1].mode, BondState::BrokenShear);
+    EXPECT_EQ(r.events[1].point, Vec3(4, 5, 6));
+    EXPECT_EQ(r.events[0].sigma, 1.31e6);
+    ASSERT_EQ(r.snapshots.size(), 1u);
+    const Snapshot* s = r.snapshot("peak");
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->x, h.snapshots[0].x);
+    EXPECT_EQ(s->intact, h.snapshots[0].intact);
+    EXPECT_EQ(s->contact_force, h.snapshots[0].contact_force);
+    EXPECT_EQ(r.snapshot("end"), nullptr);
+}
+
+std::string read_error(const std::string& path) {
+    try {
+        read_history(path);
+    } catch (const HistoryError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(History, NotAHistoryFile) {
+    const std::string path = temp_path("not_a_history.h5");
+    std::ofstream(path) << "x y z r\n0 0 0 1\n";
+    const std::string e = read_error(path);
+    EXPECT_NE(e.find(path + ": not an HDF5 file"), std::string::npos) << e;
+    EXPECT_NE(read_error(temp_path("missing.h5")).find("no such file"), std::string::npos);
+}
+
+TEST(History, TruncatedFile) {
+    const std::string path = temp_path("truncated.h5");
+    write_history(planted_history(), path);
+    fs::resize_file(path, fs::file_size(path) / 2);
+    const std::string e = read_error(path);
+    EXPECT_NE(e.find(path + ": "), std::string::npos) << e;
+    EXPECT_FALSE(e.empty());
+}
+
+TEST(History, WrongFormatVersionAndForeignHdf5) {
+    const std::string path = temp_path("version.h5");
+    write_history(planted_history(), path);
+    {
+        const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+        const long long v = 99;
+        H5Awrite(a, H5T_NATIVE_LLONG, &v);
+        H5Aclose(a);
+        H5Fclose(f);
+    }
+    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads version 1"),
+              std::string::npos)
+        << read_error(path);
+    const std::string foreign = temp_path("foreign.h5");
+    H5Fclose(H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    EXPECT_NE(read_error(foreign).find("not a fragkit history"), std::string::npos);
+}
+
+TEST(History, MissingDatasetIsNamed) {
+    const std::string path = temp_path("missing_dataset.h5");
+    write_history(planted_history(), path);
+    {
+        const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        H5Ldelete(f, "events/sigma", H5P_DEFAULT);
+        H5Fclose(f);
+    }
+    EXPECT_NE(read_error(path).find("missing dataset 'sigma'"), std::string::npos)
+        << read_error(path);
+}
+
+}  // namespace
+}  // namespace fragkit

@@ -1,0 +1,142 @@
+// The run driver on small specimens: packing determinism, quasi-static loading, a history a
+// killed run leaves behind.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "run/small_case.h"
+#include "solver/run/run.h"
+
+namespace fragkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / "fragkit_tests";
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+TEST(Packing, SameSeedSameBallsAndBonds) {
+    PackingParams p;
+    p.diameter = 0.02;
+    p.height = 0.012;
+    const Packing a = make_packing(p, LinearContact::Params{});
+    const Packing b = make_packing(p, LinearContact::Params{});
+    ASSERT_EQ(a.centres.size(), b.centres.size());
+    for (std::size_t k = 0; k < a.centres.size(); ++k) {
+        ASSERT_EQ(a.centres[k], b.centres[k]);  // bitwise
+        ASSERT_EQ(a.radii[k], b.radii[k]);
+    }
+    p.seed = 2;
+    const Packing c = make_packing(p, LinearContact::Params{});
+    EXPECT_NE(a.centres[0], c.centres[0]);
+    // Dense, with small overlaps, and every ball inside the vessel.
+    EXPECT_LT(a.report.porosity, 0.5);
+    EXPECT_GT(a.report.contact_coordination, 3.5);
+    EXPECT_LT(a.report.mean_overlap, 1e-6);
+    for (std::size_t k = 0; k < a.centres.size(); ++k) {
+        const Vec3& x = a.centres[k];
+        EXPECT_LE(std::hypot(x.x(), x.y()) + a.radii[k], 0.01 + 1e-5);
+        EXPECT_LE(std::abs(x.z()) + a.radii[k], 0.006 + 1e-5);
+    }
+}
+
+RunSummary run_small(double speed, const std::string& name) {
+    const CaseSpec c = parse_case(test::small_case_text(speed), name + ".toml");
+    RunOptions opt;
+    opt.history_path = temp_path(name + ".h5");
+    return run_case(c, opt);
+}
+
+TEST(Run, BrazilianOnASmallGrainPeaksDropsAndWritesItsHistory) {
+    const RunSummary s = run_small(0.01, "small_run");
+    EXPECT_EQ(s.stop_reason, "load_drop");
+    EXPECT_GT(s.peak_load, 50.0);
+    EXPECT_GT(s.broken_tensile + s.broken_shear, 0);
+    const History h = read_history(temp_path("small_run.h5"));
+    EXPECT_EQ(h.balls(), s.balls);
+    EXPECT_EQ(h.bonds(), s.bonds);
+    ASSERT_FALSE(h.series.empty());
+    // The recorded peak is the summary's, and it is the largest top-wall force in the series.
+    const int row = h.peak_row();
+    EXPECT_DOUBLE_EQ(h.series[row].force[h.top_wall], s.peak_load);
+    EXPECT_DOUBLE_EQ(h.series[row].travel[h.top_wall], s.travel_at_peak);
+    ASSERT_NE(h.snapshot("start"), nullptr);
+    ASSERT_NE(h.snapshot("peak"), nullptr);
+    ASSERT_NE(h.snapshot("end"), nullptr);
+    EXPECT_DOUBLE_EQ(h.snapshot("peak")->load, s.peak_load);
+    // Every event's bond is broken in the end snapshot, and only those.
+    const Snapshot& end = *h.snapshot("end");
+    std::vector<std::uint8_t> expect(h.bonds(), 1);
+    for (const BondBreakEvent& e : h.events) expect[e.bond] = 0;
+    EXPECT_EQ(end.intact, expect);
+    // The load rises then drops to below half its peak (the stop rule).
+    EXPECT_LT(h.series.back().force[h.top_wall], 0.5 * s.peak_load);
+    // Both walls carry the load: equilibrium of the grain at the peak.
+    EXPECT_NEAR(h.series[row].force[1], h.series[row].force[0], 0.1 * s.peak_load);
+}
+
+TEST(Run, HalvingTheWallSpeedChangesThePeakByUnderFivePercent) {
+    // physics.md, quasi-static control: at the study's 0.01 m/s, half the speed must give the
+    // same peak. (At 0.02 m/s and above this small grain is no longer quasi-static: its peak
+    // drops by a quarter, which is why the study's speed is what it is.)
+    const RunSummary fast = run_small(0.01, "speed_fast");
+    const RunSummary slow = run_small(0.005, "speed_slow");
+    RecordProperty("peak_fast_N", std::to_string(fast.peak_load));
+    RecordProperty("peak_slow_N", std::to_string(slow.peak_load));
+    EXPECT_NEAR(slow.peak_load, fast.peak_load, 0.05 * fast.peak_load);
+    EXPECT_LT(slow.mean_unbalanced_loading, fast.mean_unbalanced_loading * 1.5);
+}
+
+TEST(Run, SameCaseSameHistory) {
+    run_small(0.05, "repeat_a");
+    run_small(0.05, "repeat_b");
+    const History a = read_history(temp_path("repeat_a.h5"));
+    const History b = read_history(temp_path("repeat_b.h5"));
+    ASSERT_EQ(a.series.size(), b.series.size());
+    for (std::size_t k = 0; k < a.series.size(); ++k) ASSERT_EQ(a.series[k].force, b.series[k].force);
+    ASSERT_EQ(a.events.size(), b.events.size());
+    EXPECT_EQ(a.snapshot("end")->x, b.snapshot("end")->x);
+}
+
+TEST(Run, AHistoryKilledMidRunIsReadable) {
+    // A child runs a slow case and is killed with SIGKILL once it has flushed at least once.
+    const std::string path = temp_path("killed.h5");
+    fs::remove(path);
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        const CaseSpec c = parse_case(test::small_case_text(0.002, 0.01), "killed.toml");
+        RunOptions opt;
+        opt.history_path = path;
+        opt.flush_every_seconds = 0.05;
+        run_case(c, opt);
+        _exit(0);
+    }
+    for (int k = 0; k < 2400 && !fs::exists(path); ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    ASSERT_TRUE(fs::exists(path)) << "no history after 60 s";
+    // Wait for two more flushes (the file is replaced each time), then kill mid-run.
+    for (int flushes = 0, k = 0; flushes < 2 && k < 2400; ++k) {
+        const auto before = fs::last_write_time(path);
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+        if (fs::exists(path) && fs::last_write_time(path) != before) ++flushes;
+    }
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it was killed";
+    const History h = read_history(path);
+    EXPECT_GT(h.series.size(), 0u);
+    EXPECT_NE(h.snapshot("start"), nullptr);
+    EXPECT_EQ(h.snapshot("end"), nullptr);  // it never got there
+}
+
+}  // namespace
+}  // namespace fragkit
