@@ -15,3 +15,4 @@ target_link_libraries(fragkit_tests PRIVATE fragkit::run hdf5::hdf5 GTest::gtest
                       fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)
+target_compile_definitions(fragkit_tests PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,8 +10,62 @@
 namespace fragkit {
 namespace {
 
+// A node's own file when it has one: with `base`, keys come from two files.
 std::string where(const std::string& path, const toml::source_region& r) {
-    return path + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+    const std::string& file = r.path ? *r.path : path;
+    return file + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+}
+
+// Overlay `over` onto `into`: tables merge key by key, anything else (walls included)
+// replaces what the base had.
+void overlay(toml::table& into, const toml::table& over) {
+    for (const auto& [k, v] : over) {
+        toml::node* mine = into.get(k.str());
+        if (mine && mine->is_table() && v.is_table()) overlay(*mine->as_table(), *v.as_table());
+        else into.insert_or_assign(k, v);
+    }
+}
+
+toml::table parse_toml(const std::string& text, const std::string& path) {
+    try {
+        return toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        throw InputError(where(path, e.source()) + ": syntax error: " +
+                         std::string(e.description()));
+    }
+}
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": cannot open the case file");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The case's table with its `base` chain applied; `io_text` gains each base's text.
+toml::table resolve_base(const std::string& text, const std::string& path, int depth,
+                         std::string& io_text) {
+    toml::table root = parse_toml(text, path);
+    const toml::node* base = root.get("base");
+    if (!base) return root;
+    if (!base->is_string())
+        throw InputError(where(path, base->source()) + ": key 'base': expected a file name");
+    if (depth > 8)
+        throw InputError(where(path, base->source()) + ": key 'base': bases nest too deep");
+    namespace fs = std::filesystem;
+    fs::path file(*base->value<std::string>());
+    if (file.is_relative()) file = fs::path(path).parent_path() / file;
+    const std::string base_path = file.lexically_normal().string();
+    if (!fs::exists(base_path))
+        throw InputError(where(path, base->source()) + ": key 'base': no such file " + base_path);
+    const std::string base_text = read_text(base_path);
+    io_text += "\n# ---- base case " + base_path + " ----\n" + base_text;
+    toml::table merged = resolve_base(base_text, base_path, depth + 1, io_text);
+    merged.erase("name");  // a case is named by its own file unless it says otherwise
+    root.erase("base");
+    overlay(merged, root);
+    return merged;
 }
 
 std::string describe(const toml::node& n) {
@@ -151,8 +205,11 @@ void read_grain(Keys& k, CaseSpec& c) {
     if (!c.packing_file.empty()) {
         namespace fs = std::filesystem;
         const fs::path file(c.packing_file);
+        // Relative to the file that set the key (a base case may have set it).
+        const toml::source_region r = k.get("packing")->source();
+        const std::string owner = r.path ? *r.path : k.path();
         if (file.is_relative())
-            c.packing_file = (fs::path(k.path()).parent_path() / file).lexically_normal().string();
+            c.packing_file = (fs::path(owner).parent_path() / file).lexically_normal().string();
     }
     c.packing_axes = k.text("packing_axis", "z", {"z", "y"}) == "y" ? AxisMap::YToZ
                                                                      : AxisMap::Identity;
@@ -225,16 +282,10 @@ int CaseSpec::top_wall() const {
 }
 
 CaseSpec parse_case(const std::string& text, const std::string& path) {
-    toml::table root;
-    try {
-        root = toml::parse(text, path);
-    } catch (const toml::parse_error& e) {
-        throw InputError(where(path, e.source()) + ": syntax error: " +
-                         std::string(e.description()));
-    }
     CaseSpec c;
     c.path = path;
     c.text = text;
+    toml::table root = resolve_base(text, path, 0, c.text);
     Keys top(root, path, "");
     c.name = top.text("name", std::filesystem::path(path).stem().string());
     if (const toml::table* t = top.table("grain")) {
@@ -281,12 +332,6 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
     return c;
 }
 
-CaseSpec read_case(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": cannot open the case file");
-    std::stringstream s;
-    s << in.rdbuf();
-    return parse_case(s.str(), path);
-}
+CaseSpec read_case(const std::string& path) { return parse_case(read_text(path), path); }
 
 }  // namespace fragkit

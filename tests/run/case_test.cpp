@@ -1,6 +1,10 @@
 // Case files: every error class stops with FILE:LINE:COLUMN, the key and what was expected.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <map>
+
 #include "run/small_case.h"
 #include "solver/case/case.h"
 
@@ -108,6 +112,80 @@ TEST(CaseFile, ContactKindDefaultsFollowTheMission) {
         "c.toml");
     EXPECT_DOUBLE_EQ(c.walls[0].radius, 0.03);   // the grain's radius
     EXPECT_DOUBLE_EQ(c.walls[1].radius, 0.5e-3); // knife edge
+}
+
+}  // namespace
+}  // namespace fragkit
+
+namespace fragkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(CaseFile, BaseCaseIsOverlaidAndErrorsNameTheirOwnFile) {
+    const fs::path dir = fs::temp_directory_path() / "fragkit_tests" / "base";
+    fs::create_directories(dir);
+    std::ofstream(dir / "base.toml") << "name = \"base\"\n[material]\nfriction = 0.3\n"
+                                        "bond_cohesion = 8e6\n[[walls]]\nkind = \"plate\"\n"
+                                        "angle_deg = 90\n";
+    std::ofstream(dir / "child.toml") << "base = \"base.toml\"\n[material]\nfriction = 0.2\n"
+                                         "[[walls]]\nkind = \"linear\"\nangle_deg = 90\n"
+                                         "[[walls]]\nkind = \"linear\"\nangle_deg = 270\n";
+    const CaseSpec c = read_case((dir / "child.toml").string());
+    EXPECT_EQ(c.name, "child");                               // not the base's name
+    EXPECT_DOUBLE_EQ(c.material.contact.friction, 0.2);       // overridden
+    EXPECT_DOUBLE_EQ(c.material.bond.cohesion, 8e6);          // inherited
+    ASSERT_EQ(c.walls.size(), 2u);                            // walls replaced wholesale
+    EXPECT_EQ(c.walls[0].kind, ContactKind::Linear);
+    EXPECT_NE(c.text.find("bond_cohesion = 8e6"), std::string::npos);  // both texts kept
+    std::ofstream(dir / "bad_base.toml") << "[material]\nfricton = 0.3\n";
+    std::ofstream(dir / "bad_child.toml") << "base = \"bad_base.toml\"\n[[walls]]\n"
+                                             "kind = \"plate\"\nangle_deg = 90\n";
+    try {
+        read_case((dir / "bad_child.toml").string());
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("bad_base.toml:2:1: unknown key 'material.fricton'"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(CaseFile, EveryShippedCaseParses) {
+    // The study's configurations (mission.md): contact angles and kinds per file.
+    const std::map<std::string, std::pair<std::string, std::vector<double>>> study = {
+        {"diametral_plate", {"plate", {90, 270}}},
+        {"diametral_cylinder", {"cylinder", {90, 270}}},
+        {"diametral_linear", {"linear", {90, 270}}},
+        {"three_alpha20_plate", {"plate", {90, 250, 290}}},
+        {"three_alpha30_plate", {"plate", {90, 240, 300}}},
+        {"three_alpha45_plate", {"plate", {90, 225, 315}}},
+        {"three_alpha60_plate", {"plate", {90, 210, 330}}},
+        {"three_alpha20_linear", {"linear", {90, 250, 290}}},
+        {"three_alpha30_linear", {"linear", {90, 240, 300}}},
+        {"three_alpha45_linear", {"linear", {90, 225, 315}}},
+        {"three_alpha60_linear", {"linear", {90, 210, 330}}},
+        {"four90_plate", {"plate", {0, 90, 180, 270}}},
+        {"four90_linear", {"linear", {0, 90, 180, 270}}},
+        {"eight_plate", {"plate", {0, 45, 90, 135, 180, 225, 270, 315}}},
+    };
+    int parsed = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(FRAGKIT_SOURCE_DIR "/cases")) {
+        if (entry.path().extension() != ".toml") continue;
+        const CaseSpec c = read_case(entry.path().string());
+        ++parsed;
+        EXPECT_EQ(c.walls[c.top_wall()].angle_deg, 90) << entry.path();
+        const auto it = study.find(c.name);
+        if (entry.path().parent_path().filename() != "study") continue;
+        ASSERT_NE(it, study.end()) << "unexpected study case " << c.name;
+        ASSERT_EQ(c.walls.size(), it->second.second.size()) << c.name;
+        for (std::size_t w = 0; w < c.walls.size(); ++w) {
+            EXPECT_EQ(to_string(c.walls[w].kind), it->second.first) << c.name;
+            EXPECT_EQ(c.walls[w].angle_deg, it->second.second[w]) << c.name;
+            EXPECT_EQ(c.walls[w].speed, 0.01) << c.name;  // the study's speed
+        }
+    }
+    EXPECT_GE(parsed, 15);
 }
 
 }  // namespace
