@@ -41,6 +41,7 @@ if(FRAGKIT_SANITIZE)
 endif()
 
 add_subdirectory(solver)
+add_subdirectory(analysis)
 add_subdirectory(apps)
 
 if(FRAGKIT_BUILD_TESTS)

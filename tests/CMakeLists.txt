@@ -9,9 +9,10 @@ add_executable(fragkit_tests
   run/case_test.cpp
   run/history_test.cpp
   run/run_test.cpp
+  analysis/analysis_test.cpp
 )
 find_package(HDF5 REQUIRED COMPONENTS C)
-target_link_libraries(fragkit_tests PRIVATE fragkit::run hdf5::hdf5 GTest::gtest_main
+target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::analysis hdf5::hdf5 GTest::gtest_main
                       fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,235 @@
+#include "criteria.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace fragkit {
+
+double brazilian_stress(double load, double diameter, double length) {
+    return 2.0 * load / (kPi * diameter * length);
+}
+
+double hondros_factor(double a) {
+    if (a < 1e-8) return 1.0 - 2.0 * a * a / 3.0;  // series: sin 2a = 2a - (2a)^3/6 + ...
+    return (std::sin(2 * a) - a) / a;
+}
+
+double wang_factor(double a) {
+    if (a < 1e-8) return 1.0;
+    const double c = std::cos(a), s = std::sin(a);
+    const double num = 2 * c * c * c + c + s / a;
+    return num * num / (8 * (c + s / a)) * a / s;
+}
+
+Eigen::Matrix3d average_stress(const std::vector<Vec3>& points, const std::vector<Vec3>& forces,
+                               const Vec3& centroid, double volume) {
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < points.size(); ++k)
+        s -= (points[k] - centroid) * forces[k].transpose();
+    s /= volume;
+    return 0.5 * (s + s.transpose());
+}
+
+TsounguiResult tsoungui(const Eigen::Matrix3d& s, double radius, double length) {
+    TsounguiResult t;
+    const Eigen::Matrix2d plane = s.topLeftCorner<2, 2>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(plane);
+    t.s1 = eig.eigenvalues()[1];
+    t.s2 = eig.eigenvalues()[0];
+    t.s1_direction = Vec3(eig.eigenvectors()(0, 1), eig.eigenvectors()(1, 1), 0);
+    const double prt = kPi * radius * length;
+    // One diametral pair F gives s = 2F/(pi R T), hence F_k = (pi R T / 2) s_k (2.3).
+    t.f1 = 0.5 * prt * t.s1;
+    t.f2 = 0.5 * prt * t.s2;
+    t.sigma_t = (t.f1 - 3 * t.f2) / prt;
+    return t;
+}
+
+SukumaranResult sukumaran(double d, double sigma_c, double d_over_d, int c, double f_w,
+                          int sign) {
+    SukumaranResult r;
+    r.f_w = f_w;
+    r.f_d = std::isinf(d_over_d) ? 1.0 : d_over_d / (d_over_d + 1.0);
+    if (c <= 1) {
+        r.f_cn = 0;
+    } else if (c == 2 || c == 3) {
+        r.f_cn = c - 1.0;  // the exponent vanishes at C = 2 and 3 for any D/d (4.3)
+    } else if (std::isinf(d_over_d)) {
+        r.f_cn = sign > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+    } else {
+        r.f_cn = (c - 1.0) * std::exp(sign * d_over_d * (c - 2.0) * (c - 3.0) / (4.0 * c));
+    }
+    r.f_crit = d * sigma_c * r.f_w * r.f_d * r.f_cn;
+    return r;
+}
+
+WeibullFit weibull_fit(std::vector<double> stresses, bool median_rank) {
+    WeibullFit w;
+    w.estimator = median_rank ? "median rank (Benard)" : "mean rank";
+    std::sort(stresses.begin(), stresses.end());
+    const int n = static_cast<int>(stresses.size());
+    if (n < 2) return w;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int i = 1; i <= n; ++i) {
+        const double ps = median_rank ? 1.0 - (i - 0.3) / (n + 0.4) : 1.0 - double(i) / (n + 1);
+        const double xv = std::log(stresses[i - 1]), yv = std::log(std::log(1.0 / ps));
+        w.stress.push_back(stresses[i - 1]);
+        w.survival.push_back(ps);
+        sx += xv;
+        sy += yv;
+        sxx += xv * xv;
+        sxy += xv * yv;
+    }
+    const double a = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    const double b = (sy - a * sx) / n;
+    w.modulus = a;
+    w.sigma0 = std::exp(-b / a);
+    return w;
+}
+
+double characteristic_stress(double force, double d) { return force / (d * d); }
+double hiramatsu_oka(double force, double d) { return 2.8 * force / (kPi * d * d); }
+
+CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
+    CriteriaReport r;
+    const Snapshot* peak = h.snapshot("peak");
+    if (!peak) throw HistoryError(h.path + ": no peak snapshot: the criteria need the contact "
+                                           "forces at the peak (was the run killed?)");
+    if (h.walls.empty())
+        throw HistoryError(h.path + ": no walls in the history: the criteria need wall forces");
+    r.peak_load = peak->load;
+    r.peak_step = peak->step;
+    // Grain geometry from the specimen at installation (0.3): R from the bounding cylinder.
+    const int n = h.balls();
+    Vec3 c0 = h.x0.rowwise().mean();
+    double zlo = 1e300, zhi = -1e300;
+    for (int k = 0; k < n; ++k) {
+        r.radius = std::max(r.radius, std::hypot(h.x0(0, k) - c0.x(), h.x0(1, k) - c0.y()) + h.radius[k]);
+        zlo = std::min(zlo, h.x0(2, k) - h.radius[k]);
+        zhi = std::max(zhi, h.x0(2, k) + h.radius[k]);
+    }
+    r.length = zhi - zlo;
+    r.diameter = 2 * r.radius;
+    const Vec3 centroid = peak->x.rowwise().mean();  // unweighted: the balls are equal (0.3)
+
+    // Per wall: resultant, normal force and the contact half-angle alpha_k (1.3): the largest
+    // distance of a load-carrying contact from the load line is w/2, alpha = asin(w / D).
+    std::vector<Vec3> points, forces;
+    for (std::size_t w = 0; w < h.walls.size(); ++w) {
+        WallAtPeak wp;
+        wp.name = h.walls[w].name;
+        wp.kind = h.walls[w].kind;
+        wp.angle_deg = h.walls[w].angle_deg;
+        const Vec3 inward = h.walls[w].normal;  // from the wall toward the grain
+        const Vec3 tangent(-inward.y(), inward.x(), 0);
+        double half = 0;
+        for (std::size_t k = 0; k < peak->contact_ball.size(); ++k) {
+            if (peak->contact_wall[k] != static_cast<int>(w)) continue;
+            const Vec3 f = peak->contact_force.col(k);
+            wp.force += f;
+            ++wp.contacts;
+            points.push_back(peak->contact_point.col(k));
+            forces.push_back(f);
+            half = std::max(half, std::abs((peak->contact_point.col(k) - centroid).dot(tangent)));
+        }
+        wp.normal_force = wp.force.dot(inward);
+        wp.half_angle = std::asin(std::min(1.0, 2 * half / r.diameter));
+        r.walls.push_back(wp);
+    }
+    double fmax = 0;
+    for (const WallAtPeak& w : r.walls) fmax = std::max(fmax, w.normal_force);
+    for (const WallAtPeak& w : r.walls) r.coordination += w.normal_force > 0.01 * fmax;
+
+    const double volume = kPi * r.radius * r.radius * r.length;
+    r.tsoungui = tsoungui(average_stress(points, forces, centroid, volume), r.radius, r.length);
+
+    // Observed mode: the broken bonds up to the peak.
+    int tens = 0, total = 0;
+    for (const BondBreakEvent& e : h.events) {
+        if (e.step > peak->step) continue;
+        ++total;
+        tens += e.mode == BondState::BrokenTensile;
+    }
+    r.tensile_share = total ? double(tens) / total : 0;
+    r.observed_mode = total == 0 ? "none" : (r.tensile_share >= 0.5 ? "mode I (tensile)" : "mode II (shear)");
+
+    const double prt = kPi * r.radius * r.length;
+    const double brazil = brazilian_stress(r.peak_load, r.diameter, r.length);
+    if (p.grain_strength > 0) {
+        r.grain_strength = p.grain_strength;
+        r.grain_strength_source = "given";
+    } else if (r.coordination == 2) {
+        r.grain_strength = brazil;
+        r.grain_strength_source = "this run (diametral): 2P/(pi D T) at its peak";
+    } else {
+        r.grain_strength = brazilian_stress(8400.0, 0.06, 0.06);
+        r.grain_strength_source = "laboratory Brazilian target, 8.4 kN on the 60 x 60 mm grain";
+    }
+    const double sc = r.grain_strength;
+    auto verdict_for = [&](double predicted) {
+        return std::abs(predicted - r.peak_load) <= p.agree_within * r.peak_load ? "agrees" : "disagrees";
+    };
+    const int top = h.top_wall;
+    {
+        CriterionRow row{"Brazilian 2P/(pi D T)", "CONFIRMED", brazil, "Pa", {}, "mode I", "n/a",
+                         "indirect tensile strength of the grain at the observed peak"};
+        if (r.coordination == 2) row.predicted_load = sc * prt;
+        if (row.predicted_load) row.verdict = verdict_for(*row.predicted_load);
+        r.rows.push_back(row);
+        const double kh = hondros_factor(r.walls[top].half_angle);
+        CriterionRow hond{"Brazilian with Hondros k_H", "DERIVED", kh * brazil, "Pa", {}, "mode I", "n/a",
+                          "k_H = " + std::to_string(kh) + " at alpha = " +
+                              std::to_string(r.walls[top].half_angle * 180 / kPi) + " deg"};
+        r.rows.push_back(hond);
+    }
+    {
+        const TsounguiResult& t = r.tsoungui;
+        CriterionRow row{"Tsoungui et al. (1999) mode I", "DERIVED", t.sigma_t, "Pa", {}, "mode I", "", ""};
+        if (t.sigma_t > 0) {
+            // sigma_t is linear in the load for a fixed force pattern.
+            row.predicted_load = r.peak_load * sc / t.sigma_t;
+            row.verdict = verdict_for(*row.predicted_load);
+            row.note = "sigma_t / sigma_c = " + std::to_string(t.sigma_t / sc);
+        } else {
+            row.predicted_mode = "no failure";
+            row.verdict = "disagrees";
+            row.note = "sigma_t <= 0: the criterion predicts no mode I failure for this force "
+                       "pattern (the grain did fail)";
+        }
+        r.rows.push_back(row);
+    }
+    r.rows.push_back({"Ben-Nun & Einav (2010) mode II", "not evaluated", 0, "", {}, "mode II", "n/a",
+                      "formula not yet verified (criteria.md 3.2)"});
+    {
+        const WallAtPeak& tw = r.walls[top];
+        const WallRecord& rec = h.walls[top];
+        const double d_over_d = rec.kind == "plate" ? std::numeric_limits<double>::infinity()
+                                                    : rec.radius / r.diameter;
+        const double f_w = p.weibull_modulus > 0 ? 1.0 : 1.0;  // size d = d0: f_w = 1
+        // sigma_c here is F_c / (d T) from a diametral wall test (4.3): F_c = sigma_c pi R T.
+        const double sigma_char = sc * prt / (r.diameter * r.length);
+        const SukumaranResult s = sukumaran(r.diameter, sigma_char, d_over_d, r.coordination, f_w,
+                                            p.sukumaran_sign);
+        CriterionRow row{"Sukumaran et al. F_crit", "UNCONFIRMED", s.f_crit * r.length, "N", {}, "", "",
+                         "unverified form; f_D = " + std::to_string(s.f_d) +
+                             ", f_CN = " + std::to_string(s.f_cn) + ", C = " +
+                             std::to_string(r.coordination) + ", wall " + tw.kind};
+        if (std::isfinite(s.f_crit) && s.f_crit > 0) {
+            row.predicted_load = s.f_crit * r.length;
+            row.verdict = verdict_for(*row.predicted_load);
+        } else {
+            row.predicted_mode = "no finite crushing force";
+            row.verdict = "n/a";
+        }
+        r.rows.push_back(row);
+    }
+    r.rows.push_back({"Jaeger F/d^2", "CONFIRMED", characteristic_stress(r.peak_load, r.diameter),
+                      "Pa", {}, "", "n/a", "characteristic stress (for Weibull statistics)"});
+    r.rows.push_back({"Hiramatsu & Oka 2.8F/(pi d^2)", "UNCONFIRMED",
+                      hiramatsu_oka(r.peak_load, r.diameter), "Pa", {}, "", "n/a",
+                      "for point loads on spheres; a comparison number only"});
+    return r;
+}
+
+}  // namespace fragkit

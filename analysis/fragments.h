@@ -1,0 +1,53 @@
+// Fragments: connected components of the graph of intact bonds (union-find with path halving
+// and union by size; Tarjan 1975, "Efficiency of a good but not linear set union algorithm").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analysis/instant.h"
+
+namespace fragkit {
+
+struct Fragment {
+    int id = 0;               ///< 0 = the largest by mass
+    int balls = 0;
+    double mass = 0;          ///< [kg]
+    double mass_fraction = 0; ///< of the whole grain [-]
+    Vec3 centroid{0, 0, 0};   ///< mass-weighted [m]
+    double equivalent_diameter = 0;  ///< of the sphere of the same solid volume [m]
+    double hull_volume = 0;   ///< convex hull of the ball centres [m^3]
+    double hull_area = 0;     ///< [m^2]
+    Vec3 extents{0, 0, 0};    ///< along the principal axes, largest first, ball radii included [m]
+};
+
+struct FragmentParams {
+    double main_fraction = 0.05;  ///< a main fragment has at least this mass fraction [-]
+    bool hulls = true;            ///< compute convex hulls (the slow part for huge grains)
+    int hull_min_balls = 4;       ///< smaller fragments get no hull
+};
+
+struct FragmentReport {
+    std::string instant;
+    double time = 0;
+    std::vector<Fragment> fragments;  ///< largest first
+    std::vector<int> fragment_of;     ///< per ball: its fragment's id
+    int main_fragments = 0;           ///< at FragmentParams::main_fraction
+    int count_1pct = 0, count_5pct = 0, count_10pct = 0;
+    double largest_fraction = 0;
+    int single_ball_debris = 0;
+    double main_fraction = 0.05;
+    /// Mass-weighted size distribution: (equivalent diameter [m], mass fraction of fragments
+    /// of that size or smaller), ascending in size.
+    std::vector<std::pair<double, double>> passing;
+};
+
+/// Components of the bond graph for `intact` (one flag per bond) over `n` balls; returns
+/// each ball's component root label, labels numbered from 0 in order of first ball.
+std::vector<int> connected_components(int n, const std::vector<int>& bond_i,
+                                      const std::vector<int>& bond_j,
+                                      const std::vector<std::uint8_t>& intact, int* out_count);
+
+FragmentReport fragments(const History& h, const Instant& at, const FragmentParams& p = {});
+
+}  // namespace fragkit

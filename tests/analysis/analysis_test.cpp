@@ -1,0 +1,250 @@
+// Fragments, crack classification and criteria on planted histories with known answers, and
+// the criteria's formulas against the values worked by hand in criteria.md.
+#include <gtest/gtest.h>
+
+#include "analysis/crack_modes.h"
+#include "analysis/criteria.h"
+#include "analysis/fragments.h"
+#include "analysis/hull.h"
+#include "analysis/planted.h"
+
+namespace fragkit {
+namespace {
+
+using test::crosses;
+using test::rim;
+
+auto along(std::vector<std::pair<Vec3, Vec3>> traces) {
+    return [traces](const Vec3& p, const Vec3& q) {
+        for (const auto& [a, b] : traces)
+            if (crosses(p, q, a, b)) return true;
+        return false;
+    };
+}
+
+struct Labelled {
+    FragmentReport frags;
+    CrackReport crack;
+};
+
+Labelled analyse(const History& h) {
+    const Instant at = resolve_instant(h, "end");
+    Labelled out{fragments(h, at), {}};
+    out.crack = classify(h, at, out.frags);
+    return out;
+}
+
+TEST(Fragments, DiametralCutGivesTwoHalvesOfKnownMass) {
+    auto p = test::planted({90, 270}, along({{rim(90), rim(270)}}));
+    const Labelled r = analyse(p.h);
+    EXPECT_EQ(r.frags.fragments.size(), 2u);
+    EXPECT_EQ(r.frags.main_fragments, 2);
+    // The lattice is symmetric about x = 0: each half holds exactly half the balls.
+    EXPECT_EQ(r.frags.fragments[0].balls, p.h.balls() / 2);
+    EXPECT_NEAR(r.frags.fragments[0].mass_fraction, 0.5, 1e-12);
+    EXPECT_NEAR(r.frags.fragments[0].mass, 0.5 * p.h.mass.sum(), 1e-15);
+    EXPECT_EQ(r.frags.single_ball_debris, 0);
+    // Halves lie on either side of x = 0.
+    EXPECT_LT(r.frags.fragments[0].centroid.x() * r.frags.fragments[1].centroid.x(), 0);
+    EXPECT_EQ(r.crack.label, "diametral");
+    EXPECT_GT(r.crack.margin, 0.2);
+}
+
+TEST(Fragments, InstantAtATimeUsesTheEventsBeforeIt) {
+    auto p = test::planted({90, 270}, along({{rim(90), rim(270)}}));
+    // Before the events (t = 4e-4 < 5e-4) everything is intact: one fragment.
+    const Instant before = resolve_instant(p.h, "4e-4");
+    EXPECT_EQ(fragments(p.h, before).fragments.size(), 1u);
+    const Instant after = resolve_instant(p.h, "t=6e-4");
+    EXPECT_EQ(fragments(p.h, after).fragments.size(), 2u);
+    EXPECT_THROW(resolve_instant(p.h, "5.0"), HistoryError);      // after the end
+    EXPECT_THROW(resolve_instant(p.h, "snapshot 7"), HistoryError);
+    EXPECT_THROW(resolve_instant(p.h, "peak"), HistoryError);     // none planted
+    EXPECT_THROW(resolve_instant(p.h, "soon"), HistoryError);
+}
+
+TEST(Fragments, CountsAtThresholdsAndDebris) {
+    // Cut every bond of the balls in one corner region (single-ball debris) and nothing else.
+    auto p = test::planted({90, 270}, [](const Vec3& a, const Vec3& b) {
+        return (a.x() > 0.006 && a.y() > 0.006) || (b.x() > 0.006 && b.y() > 0.006);
+    });
+    const Labelled r = analyse(p.h);
+    int debris = 0;
+    for (int k = 0; k < p.h.balls(); ++k)
+        debris += p.h.x0(0, k) > 0.006 && p.h.x0(1, k) > 0.006;
+    ASSERT_GT(debris, 10);
+    EXPECT_EQ(r.frags.single_ball_debris, debris);
+    EXPECT_EQ(r.frags.fragments.size(), static_cast<std::size_t>(debris + 1));
+    EXPECT_EQ(r.frags.main_fragments, 1);
+    EXPECT_EQ(r.frags.count_1pct, 1);  // each ball is 1/~500 of the mass
+    EXPECT_NEAR(r.frags.largest_fraction, 1.0 - double(debris) / p.h.balls(), 1e-12);
+    // The size distribution ends at the whole mass.
+    EXPECT_NEAR(r.frags.passing.back().second, 1.0, 1e-12);
+    EXPECT_NEAR(r.frags.passing.front().second, double(debris) / p.h.balls(), 1e-12);
+}
+
+TEST(Hull, PlantedCubeOfKnownSize) {
+    // A 5 x 5 x 5 lattice of points with spacing 2: the hull is the cube of side 8.
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+            for (int k = 0; k < 5; ++k) pts.emplace_back(2.0 * i, 2.0 * j, 2.0 * k);
+    const HullMeasure m = convex_hull(pts);
+    EXPECT_NEAR(m.volume, 512.0, 1e-9);
+    EXPECT_NEAR(m.area, 6 * 64.0, 1e-9);
+    // Flat and tiny sets have no volume.
+    EXPECT_EQ(convex_hull({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}).volume, 0);
+    EXPECT_EQ(convex_hull({Vec3(0, 0, 0), Vec3(1, 0, 0)}).volume, 0);
+}
+
+TEST(Crack, EachPlantedPatternIsNamedRightWithFivePercentNoise) {
+    struct Case {
+        const char* label;
+        std::vector<double> walls;
+        std::function<bool(const Vec3&, const Vec3&)> cut;
+    };
+    const double R = test::kGrainR;
+    auto radial_cut = [R](std::vector<double> angles) {
+        std::vector<std::pair<Vec3, Vec3>> t;
+        for (double a : angles) t.push_back({rim(a) * 1.05, rim(a) * (0.3)});  // stops short of the centre
+        (void)R;
+        return along(t);
+    };
+    const std::vector<Case> cases = {
+        {"diametral", {90, 270}, along({{rim(90), rim(270)}})},
+        {"triangular", {90, 210, 330},
+         along({{rim(90), rim(210)}, {rim(210), rim(330)}, {rim(330), rim(90)}})},
+        {"square", {0, 90, 180, 270},
+         along({{rim(0), rim(90)}, {rim(90), rim(180)}, {rim(180), rim(270)}, {rim(270), rim(0)}})},
+        {"radial", {90, 210, 330}, radial_cut({90, 210, 330})},
+        {"peripheral", {90, 270}, [R](const Vec3& a, const Vec3& b) {
+             const double ring = R - 1.5 * test::kBall;
+             return std::hypot(a.x(), a.y()) > ring || std::hypot(b.x(), b.y()) > ring;
+         }},
+    };
+    for (const Case& c : cases) {
+        for (double noise : {0.0, 0.05}) {
+            auto p = test::planted(c.walls, c.cut, noise, 11);
+            const Labelled r = analyse(p.h);
+            EXPECT_EQ(r.crack.label, c.label) << c.label << " with noise " << noise << ": "
+                                              << r.crack.reason;
+            EXPECT_GT(r.crack.margin, 0.0) << c.label;
+        }
+    }
+}
+
+TEST(Crack, EvidenceIsReported) {
+    auto p = test::planted({90, 270}, along({{rim(90), rim(270)}}));
+    const Labelled r = analyse(p.h);
+    ASSERT_EQ(r.crack.chords.size(), 1u);
+    EXPECT_GT(r.crack.chords[0].coverage, 0.9);
+    ASSERT_EQ(r.crack.radii.size(), 2u);
+    EXPECT_EQ(r.crack.traces.size(), 3u);  // the chord and both radii along it
+    // A vertical crack cuts bonds along x: their normals point along x (bin 0 of 15 deg).
+    EXPECT_EQ(r.crack.orientation_histogram[0], r.crack.broken);
+    EXPECT_NEAR(r.crack.radius, test::kGrainR, test::kBall);
+    EXPECT_LT(r.crack.ring_share, 0.3);
+}
+
+TEST(Crack, RandomDamageAloneIsUnclassified) {
+    auto p = test::planted({90, 270}, [](const Vec3&, const Vec3&) { return false; }, 0.05, 3);
+    EXPECT_EQ(analyse(p.h).crack.label, "unclassified");
+}
+
+// ---- criteria (values from criteria.md) -------------------------------------------------
+
+constexpr double kR = 0.03, kT = 0.06;
+
+TEST(Criteria, BrazilianAndHondrosWorkedValues) {
+    EXPECT_NEAR(brazilian_stress(7351.3, 0.06, 0.06), 1.3e6, 1e-5 * 1.3e6);       // 1.2
+    EXPECT_NEAR(brazilian_stress(8400, 0.06, 0.06), 1.4854e6, 1e-4 * 1.4854e6);
+    EXPECT_NEAR(brazilian_stress(2700, 0.06, 0.06), 0.4775e6, 1e-3 * 0.4775e6);
+    EXPECT_NEAR(hondros_factor(5.0 * kPi / 180), 0.98986, 1e-5);                  // 2a = 10 deg
+    EXPECT_NEAR(hondros_factor(15.0 * kPi / 180), 0.90986, 1e-5);                 // 2a = 30 deg
+    EXPECT_NEAR(hondros_factor(std::asin(1.0 / 6)), 0.96282, 1e-5);               // 10 mm strip
+    EXPECT_NEAR(hondros_factor(1.5 / 30), 0.99667, 1e-5);                          // knife edge
+    EXPECT_NEAR(hondros_factor(1e-10), 1.0, 1e-12);
+    EXPECT_NEAR(wang_factor(10.0 * kPi / 180), 0.96029, 1e-5);                    // 1.4
+}
+
+// Frictionless radial forces of magnitude f at the given angles (on the grain: inward).
+Eigen::Matrix3d stress_of(const std::vector<std::pair<double, double>>& angle_force) {
+    std::vector<Vec3> pts, fs;
+    for (const auto& [a, f] : angle_force) {
+        const Vec3 u(std::cos(a * kPi / 180), std::sin(a * kPi / 180), 0);
+        pts.push_back(kR * u);
+        fs.push_back(-f * u);
+    }
+    return average_stress(pts, fs, Vec3::Zero(), kPi * kR * kR * kT);
+}
+
+TEST(Criteria, TsounguiWorkedExamples) {
+    // (a) Diametral, P = 10 kN: s1 = 3.53678 MPa, s2 = 0, sigma_t = 1.76839 MPa.
+    auto a = tsoungui(stress_of({{90, 1e4}, {270, 1e4}}), kR, kT);
+    EXPECT_NEAR(a.s1, 3.53678e6, 10);
+    EXPECT_NEAR(a.s2, 0, 1e-6);
+    EXPECT_NEAR(a.sigma_t, 1.76839e6, 10);
+    EXPECT_NEAR(a.f1, 1e4, 1e-6);
+    EXPECT_NEAR(std::abs(a.s1_direction.y()), 1.0, 1e-12);  // the crack runs along F1
+    // Critical load at sigma_c = 1.3 MPa: 7351.3 N.
+    EXPECT_NEAR(1e4 * 1.3e6 / a.sigma_t, 7351.3, 0.1);
+    // (b) Three contacts, alpha = 20 and 30 deg: F1, F2 and P_c.
+    for (auto [alpha, f1, f2, pc] : {std::tuple{20.0, 9698.5, 622.4, 9387.2},
+                                     std::tuple{30.0, 9330.1, 1443.4, 14702.7}}) {
+        const double q = 1e4 / (2 * std::cos(alpha * kPi / 180));
+        auto b = tsoungui(stress_of({{90, 1e4}, {270 - alpha, q}, {270 + alpha, q}}), kR, kT);
+        EXPECT_NEAR(b.f1, f1, 0.1) << alpha;
+        EXPECT_NEAR(b.f2, f2, 0.1) << alpha;
+        EXPECT_NEAR(1e4 * 1.3e6 / b.sigma_t, pc, 0.2) << alpha;
+    }
+    // alpha = 45 and 60: no failure predicted (sigma_t < 0).
+    for (double alpha : {45.0, 60.0}) {
+        const double q = 1e4 / (2 * std::cos(alpha * kPi / 180));
+        EXPECT_LT(tsoungui(stress_of({{90, 1e4}, {270 - alpha, q}, {270 + alpha, q}}), kR, kT).sigma_t, 0);
+    }
+    // (c) 4-90 equal forces: sigma_t = -2P/(pi R T) = -3.53678 MPa; (d) eight: -4P/(pi R T).
+    EXPECT_NEAR(tsoungui(stress_of({{0, 1e4}, {90, 1e4}, {180, 1e4}, {270, 1e4}}), kR, kT).sigma_t,
+                -3.53678e6, 10);
+    std::vector<std::pair<double, double>> eight;
+    for (int k = 0; k < 8; ++k) eight.push_back({45.0 * k, 1e4});
+    EXPECT_NEAR(tsoungui(stress_of(eight), kR, kT).sigma_t, -4 * 1e4 / (kPi * kR * kT), 10);
+    // (e) A 10 kN pair along y and a 2 kN pair along x: sigma_t = 0.70736 MPa.
+    auto e = tsoungui(stress_of({{90, 1e4}, {270, 1e4}, {0, 2e3}, {180, 2e3}}), kR, kT);
+    EXPECT_NEAR(e.s2, 0.70736e6, 10);
+    EXPECT_NEAR(e.sigma_t, 0.70736e6, 10);
+}
+
+TEST(Criteria, SukumaranTableAsWritten) {
+    // 4.3: f_D and f_CN for the form as written (UNCONFIRMED form, pinned arithmetic). The
+    // table's 3.19350 is 3 exp(1/16) = 3.193483 rounded up at the fifth digit: 2e-5 allows it.
+    EXPECT_NEAR(sukumaran(1, 1, 0.5, 4).f_d, 0.333333, 1e-6);
+    EXPECT_NEAR(sukumaran(1, 1, 0.5, 4).f_cn, 3.19350, 2e-5);
+    EXPECT_NEAR(sukumaran(1, 1, 0.5, 8).f_cn, 11.1860, 1e-4);
+    EXPECT_NEAR(sukumaran(1, 1, 1.0, 4).f_cn, 3.39944, 1e-5);
+    EXPECT_NEAR(sukumaran(1, 1, 1.0, 8).f_cn, 17.8751, 1e-4);
+    EXPECT_NEAR(sukumaran(1, 1, 10, 4).f_cn, 10.4710, 1e-4);
+    EXPECT_NEAR(sukumaran(1, 1, 10, 8).f_cn / 82529.4, 1.0, 1e-5);
+    for (double dd : {0.5, 1.0, 10.0}) {
+        EXPECT_DOUBLE_EQ(sukumaran(1, 1, dd, 2).f_cn, 1.0);
+        EXPECT_DOUBLE_EQ(sukumaran(1, 1, dd, 3).f_cn, 2.0);
+    }
+    EXPECT_TRUE(std::isinf(sukumaran(1, 1, INFINITY, 4).f_cn));  // plate, + sign
+    EXPECT_EQ(sukumaran(1, 1, INFINITY, 4, 1.0, -1).f_cn, 0.0);
+    EXPECT_DOUBLE_EQ(sukumaran(0.06, 2e6, INFINITY, 2).f_crit, 0.06 * 2e6);
+}
+
+TEST(Criteria, WeibullRoundTripAndCharacteristicStresses) {
+    // 5.4: N = 5 median ranks, sigma_i = sigma0 (-ln Ps)^(1/m): the fit returns m and sigma0.
+    const auto w = weibull_fit({1.375827e6, 2.355700e6, 1.681035e6, 2.102023e6, 1.897703e6});
+    EXPECT_NEAR(w.modulus, 5.0, 1e-4);
+    EXPECT_NEAR(w.sigma0, 2.042035e6, 5);
+    EXPECT_NEAR(w.survival[0], 0.870370, 1e-6);
+    EXPECT_NEAR(w.survival[2], 0.5, 1e-12);
+    // criteria.md's 7351.3 N is sigma_c pi R T = 7351.33 N rounded; the stresses use the latter.
+    EXPECT_NEAR(characteristic_stress(7351.33, 0.06), 2.042035e6, 5);   // 6.1
+    EXPECT_NEAR(characteristic_stress(8400, 0.06), 2.333333e6, 1);
+    EXPECT_NEAR(hiramatsu_oka(7351.33, 0.06), 1.820000e6, 5);           // 6.2
+}
+
+}  // namespace
+}  // namespace fragkit
