@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(fragkit fragkit/main.cpp fragkit/run_command.cpp)
-target_link_libraries(fragkit PRIVATE fragkit::run CLI11::CLI11 nlohmann_json::nlohmann_json
+add_executable(fragkit fragkit/main.cpp fragkit/run_command.cpp fragkit/analysis_commands.cpp)
+target_link_libraries(fragkit PRIVATE fragkit::run fragkit::analysis CLI11::CLI11 nlohmann_json::nlohmann_json
                       fragkit_warnings)

@@ -10,6 +10,8 @@ namespace fragkit::cli {
 
 void add_pack(CLI::App& app);
 void add_run(CLI::App& app);
+void add_calibrate(CLI::App& app);
+void add_analysis(CLI::App& app);
 
 /// Exit codes: 0 ok, 1 failure while working, 2 bad input (nothing was done),
 /// 130 / 143 interrupted by SIGINT / SIGTERM.

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", fragkit::kFragkitVersion);
     fragkit::cli::add_pack(app);
     fragkit::cli::add_run(app);
+    fragkit::cli::add_calibrate(app);
+    fragkit::cli::add_analysis(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

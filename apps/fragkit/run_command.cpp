@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "solver/run/calibrate.h"
 #include "solver/run/run.h"
 
 namespace fragkit::cli {
@@ -210,7 +211,79 @@ void pack_command(const PackArgs& a) {
     }
 }
 
+struct CalibrateArgs {
+    std::string case_path, out, mode = "radius", work_dir;
+    CalibrationTarget target;
+    bool json = false;
+    int threads = 0;
+};
+
+void calibrate_command(const CalibrateArgs& a) {
+    CaseSpec c;
+    try {
+        c = read_case(a.case_path);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit calibrate: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    }
+    if (a.threads > 0) omp_set_num_threads(a.threads);
+    const std::string work = a.work_dir.empty() ? a.out + ".runs" : a.work_dir;
+    std::fprintf(stderr, "fragkit calibrate: mode %s, target %.4g kN at %.4g mm; runs in %s\n",
+                 a.mode.c_str(), a.target.peak_load / 1e3, a.target.travel_at_peak * 1e3,
+                 work.c_str());
+    CalibrationResult r;
+    try {
+        r = calibrate(c, a.target, a.mode, work, [](const CalibrationStep& s) {
+            std::fprintf(stderr,
+                         "  iteration %d: lambda %.5f  E %.5g Pa  sigma_c %.5g Pa  ->  peak %.4g kN "
+                         "at %.4g mm  (%.0f s)\n",
+                         s.iteration, s.radius_multiplier, s.modulus, s.tensile_strength,
+                         s.peak_load / 1e3, s.travel_at_peak * 1e3, s.wall_seconds);
+        });
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit calibrate: %s\n", e.what());
+        set_exit_code(1);
+        return;
+    }
+    std::ofstream(a.out) << calibrated_case_text(r, a.case_path, a.out);
+    nlohmann::json steps = nlohmann::json::array();
+    for (const CalibrationStep& s : r.steps)
+        steps.push_back({{"iteration", s.iteration},
+                         {"radius_multiplier", s.radius_multiplier},
+                         {"modulus_Pa", s.modulus},
+                         {"tensile_strength_Pa", s.tensile_strength},
+                         {"peak_load_N", s.peak_load},
+                         {"travel_at_peak_m", s.travel_at_peak}});
+    const nlohmann::json j = {{"mode", r.mode}, {"converged", r.converged}, {"case", a.out},
+                              {"iterations", steps}};
+    if (a.json) std::printf("%s\n", j.dump(2).c_str());
+    else std::printf("%s; wrote %s\n", r.converged ? "converged" : "NOT converged", a.out.c_str());
+    if (!r.converged) set_exit_code(1);
+}
+
 }  // namespace
+
+void add_calibrate(CLI::App& app) {
+    auto args = std::make_shared<CalibrateArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "calibrate", "fit a Brazilian case to a laboratory peak by runs (mission.md)");
+    cmd->add_option("case", args->case_path, "Brazilian case file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("-o,--out", args->out, "calibrated case file to write")->required();
+    cmd->add_option("--mode", args->mode, "radius (the bond radius multiplier alone) | moduli "
+                                          "(moduli and tensile strength)")
+        ->check(CLI::IsMember({"radius", "moduli"}))
+        ->capture_default_str();
+    cmd->add_option("--peak", args->target.peak_load, "target peak load [N]")->capture_default_str();
+    cmd->add_option("--travel", args->target.travel_at_peak, "target travel at peak per platen [m]")
+        ->capture_default_str();
+    cmd->add_option("--tolerance", args->target.tolerance, "relative tolerance")->capture_default_str();
+    cmd->add_option("--max-iterations", args->target.max_iterations, "run limit")->capture_default_str();
+    cmd->add_option("--work-dir", args->work_dir, "where the runs' histories go (default OUT.runs)");
+    cmd->add_option("--threads", args->threads, "OpenMP threads");
+    cmd->add_flag("--json", args->json, "print the iterations as JSON");
+    cmd->callback([args] { calibrate_command(*args); });
+}
 
 int exit_code() { return g_exit; }
 void set_exit_code(int code) { g_exit = code; }

@@ -1,0 +1,262 @@
+// Post-run commands: they read a saved history and nothing else.
+//   fragkit fragments RUN.h5 [--at INSTANT] [--min-fraction F] [--json | --csv]
+//   fragkit classify RUN.h5 [--at INSTANT] [--json]
+//   fragkit criteria RUN.h5 [--strength PA] [--json]
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "analysis/crack_modes.h"
+#include "analysis/criteria.h"
+#include "analysis/fragments.h"
+#include "commands.h"
+
+namespace fragkit::cli {
+namespace {
+
+using nlohmann::json;
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+struct Args {
+    std::string history, at = "end";
+    double min_fraction = 0.05, strength = 0;
+    bool json = false, csv = false;
+};
+
+// Load the history and the instant; on a bad file or instant print why and return false.
+bool load(const char* cmd, const Args& a, History& h, Instant& at) {
+    try {
+        h = read_history(a.history);
+        at = resolve_instant(h, a.at);
+        return true;
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit %s: %s\n", cmd, e.what());
+        set_exit_code(2);
+        return false;
+    }
+}
+
+json fragments_json(const FragmentReport& r) {
+    json frags = json::array();
+    for (const Fragment& f : r.fragments)
+        frags.push_back({{"id", f.id},
+                         {"balls", f.balls},
+                         {"mass_kg", f.mass},
+                         {"mass_fraction", f.mass_fraction},
+                         {"centroid_m", vec(f.centroid)},
+                         {"equivalent_diameter_m", f.equivalent_diameter},
+                         {"hull_volume_m3", f.hull_volume},
+                         {"hull_area_m2", f.hull_area},
+                         {"principal_extents_m", vec(f.extents)}});
+    json passing = json::array();
+    for (const auto& [d, frac] : r.passing) passing.push_back({d, frac});
+    return {{"instant", r.instant},
+            {"time_s", r.time},
+            {"fragments_total", r.fragments.size()},
+            {"main_fraction", r.main_fraction},
+            {"main_fragments", r.main_fragments},
+            {"count_at_1pct", r.count_1pct},
+            {"count_at_5pct", r.count_5pct},
+            {"count_at_10pct", r.count_10pct},
+            {"largest_mass_fraction", r.largest_fraction},
+            {"single_ball_debris", r.single_ball_debris},
+            {"size_distribution_passing", passing},
+            {"fragments", frags}};
+}
+
+void fragments_command(const Args& a) {
+    History h;
+    Instant at;
+    if (!load("fragments", a, h, at)) return;
+    FragmentParams p;
+    p.main_fraction = a.min_fraction;
+    const FragmentReport r = fragments(h, at, p);
+    if (a.json) {
+        std::printf("%s\n", fragments_json(r).dump(2).c_str());
+    } else if (a.csv) {
+        std::printf("id,balls,mass_kg,mass_fraction,cx_m,cy_m,cz_m,equivalent_diameter_m,"
+                    "hull_volume_m3,hull_area_m2,extent1_m,extent2_m,extent3_m\n");
+        for (const Fragment& f : r.fragments)
+            std::printf("%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", f.id,
+                        f.balls, f.mass, f.mass_fraction, f.centroid.x(), f.centroid.y(),
+                        f.centroid.z(), f.equivalent_diameter, f.hull_volume, f.hull_area,
+                        f.extents[0], f.extents[1], f.extents[2]);
+    } else {
+        std::printf("%s at %s (t = %.6g s): %zu fragments, %d main (>= %.0f%% of the mass)\n",
+                    h.case_name.c_str(), r.instant.c_str(), r.time, r.fragments.size(),
+                    r.main_fragments, 100 * r.main_fraction);
+        std::printf("  counts at 1%% / 5%% / 10%%: %d / %d / %d; largest %.1f%%; single-ball "
+                    "debris %d\n",
+                    r.count_1pct, r.count_5pct, r.count_10pct, 100 * r.largest_fraction,
+                    r.single_ball_debris);
+        std::printf("  %4s %7s %9s %11s %12s\n", "id", "balls", "mass %", "d_eq [mm]", "hull [cm3]");
+        for (const Fragment& f : r.fragments) {
+            if (f.mass_fraction < 0.01 && f.id >= 10) break;
+            std::printf("  %4d %7d %9.2f %11.2f %12.3f\n", f.id, f.balls, 100 * f.mass_fraction,
+                        1e3 * f.equivalent_diameter, 1e6 * f.hull_volume);
+        }
+    }
+}
+
+json crack_json(const CrackReport& c) {
+    auto seg = [](const SegmentCoverage& s) {
+        return json{{"from_wall", s.from},
+                    {"to_wall", s.to < 0 ? json("centre") : json(s.to)},
+                    {"coverage", s.coverage},
+                    {"cells", s.cells},
+                    {"cracked_cells", s.cracked_cells}};
+    };
+    json chords = json::array(), radii = json::array(), traces = json::array();
+    for (const auto& s : c.chords) chords.push_back(seg(s));
+    for (const auto& s : c.radii) radii.push_back(seg(s));
+    for (const auto& s : c.traces) traces.push_back(seg(s));
+    return {{"label", c.label},
+            {"margin", c.margin},
+            {"reason", c.reason},
+            {"grain_centre_m", vec(c.centre)},
+            {"grain_radius_m", c.radius},
+            {"contact_angles_deg", c.contact_angles_deg},
+            {"chord_coverage", chords},
+            {"radial_coverage", radii},
+            {"crack_traces", traces},
+            {"ring_share", c.ring_share},
+            {"broken_bonds", c.broken},
+            {"broken_tensile", c.broken_tensile},
+            {"broken_shear", c.broken_shear},
+            {"orientation_histogram_15deg", c.orientation_histogram},
+            {"main_fragments", c.main_fragments},
+            {"largest_mass_fraction", c.largest_fraction}};
+}
+
+void classify_command(const Args& a) {
+    History h;
+    Instant at;
+    if (!load("classify", a, h, at)) return;
+    const FragmentReport f = fragments(h, at, FragmentParams{a.min_fraction, false});
+    const CrackReport c = classify(h, at, f);
+    if (a.json) {
+        std::printf("%s\n", crack_json(c).dump(2).c_str());
+        return;
+    }
+    std::printf("%s at %s: %s (margin %+.2f): %s\n", h.case_name.c_str(), a.at.c_str(),
+                c.label.c_str(), c.margin, c.reason.c_str());
+    for (const auto& s : c.chords)
+        std::printf("  chord %g -> %g deg: coverage %.2f\n", c.contact_angles_deg[s.from],
+                    c.contact_angles_deg[s.to], s.coverage);
+    for (const auto& s : c.radii)
+        std::printf("  radius from %g deg: coverage %.2f\n", c.contact_angles_deg[s.from], s.coverage);
+    std::printf("  broken %d (tensile %d, shear %d), ring share %.2f, main fragments %d, largest "
+                "%.1f%%\n",
+                c.broken, c.broken_tensile, c.broken_shear, c.ring_share, c.main_fragments,
+                100 * c.largest_fraction);
+}
+
+json criteria_json(const CriteriaReport& r) {
+    json walls = json::array(), rows = json::array();
+    for (const WallAtPeak& w : r.walls)
+        walls.push_back({{"name", w.name},
+                         {"kind", w.kind},
+                         {"angle_deg", w.angle_deg},
+                         {"force_N", vec(w.force)},
+                         {"normal_force_N", w.normal_force},
+                         {"contact_half_angle_deg", w.half_angle * 180 / kPi},
+                         {"contacts", w.contacts}});
+    for (const CriterionRow& c : r.rows)
+        rows.push_back({{"criterion", c.criterion},
+                        {"status", c.status},
+                        {"value", c.value},
+                        {"unit", c.value_unit},
+                        {"predicted_load_N", c.predicted_load ? json(*c.predicted_load) : json(nullptr)},
+                        {"predicted_mode", c.predicted_mode},
+                        {"verdict", c.verdict},
+                        {"note", c.note}});
+    const TsounguiResult& t = r.tsoungui;
+    return {{"peak_load_N", r.peak_load},
+            {"peak_step", r.peak_step},
+            {"grain_radius_m", r.radius},
+            {"grain_length_m", r.length},
+            {"coordination_number", r.coordination},
+            {"walls", walls},
+            {"s1_Pa", t.s1},
+            {"s2_Pa", t.s2},
+            {"s1_direction", vec(t.s1_direction)},
+            {"tsoungui_sigma_t_Pa", t.sigma_t},
+            {"grain_strength_Pa", r.grain_strength},
+            {"grain_strength_source", r.grain_strength_source},
+            {"observed_mode", r.observed_mode},
+            {"tensile_share_to_peak", r.tensile_share},
+            {"criteria", rows}};
+}
+
+void criteria_command(const Args& a) {
+    History h;
+    try {
+        h = read_history(a.history);
+        CriteriaParams p;
+        p.grain_strength = a.strength;
+        const CriteriaReport r = evaluate_criteria(h, p);
+        if (a.json) {
+            std::printf("%s\n", criteria_json(r).dump(2).c_str());
+            return;
+        }
+        std::printf("%s: peak %.4g kN at step %ld; C = %d; observed %s (%.0f%% tensile)\n",
+                    h.case_name.c_str(), r.peak_load / 1e3, r.peak_step, r.coordination,
+                    r.observed_mode.c_str(), 100 * r.tensile_share);
+        std::printf("  grain strength sigma_c = %.4g MPa (%s)\n", r.grain_strength / 1e6,
+                    r.grain_strength_source.c_str());
+        std::printf("  %-34s %-13s %13s %14s  %-10s %s\n", "criterion", "status", "value",
+                    "predicted [kN]", "verdict", "note");
+        for (const CriterionRow& c : r.rows) {
+            char value[32] = "", pred[32] = "-";
+            if (c.value_unit == "Pa") std::snprintf(value, sizeof value, "%.4g MPa", c.value / 1e6);
+            else if (c.value_unit == "N") std::snprintf(value, sizeof value, "%.4g kN", c.value / 1e3);
+            if (c.predicted_load) std::snprintf(pred, sizeof pred, "%.4g", *c.predicted_load / 1e3);
+            std::printf("  %-34s %-13s %13s %14s  %-10s %s\n", c.criterion.c_str(), c.status.c_str(),
+                        value, pred, c.verdict.c_str(), c.note.c_str());
+        }
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit criteria: %s\n", e.what());
+        set_exit_code(2);
+    }
+}
+
+CLI::App* with_history(CLI::App& app, const char* name, const char* what, std::shared_ptr<Args> a) {
+    CLI::App* cmd = app.add_subcommand(name, what);
+    cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+    return cmd;
+}
+
+}  // namespace
+
+void add_analysis(CLI::App& app) {
+    {
+        auto a = std::make_shared<Args>();
+        CLI::App* cmd = with_history(app, "fragments", "count fragments (bond-graph components)", a);
+        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
+            ->capture_default_str();
+        auto* j = cmd->add_flag("--json", a->json, "JSON output");
+        cmd->add_flag("--csv", a->csv, "one CSV row per fragment")->excludes(j);
+        cmd->callback([a] { fragments_command(*a); });
+    }
+    {
+        auto a = std::make_shared<Args>();
+        CLI::App* cmd = with_history(app, "classify", "name the crack pattern, with its evidence", a);
+        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
+            ->capture_default_str();
+        cmd->add_flag("--json", a->json, "JSON output");
+        cmd->callback([a] { classify_command(*a); });
+    }
+    {
+        auto a = std::make_shared<Args>();
+        CLI::App* cmd = with_history(app, "criteria", "compare the failure with published criteria", a);
+        cmd->add_option("--strength", a->strength,
+                        "grain diametral strength sigma_c [Pa] (default: from the run if "
+                        "diametral, else the 8.4 kN laboratory target)");
+        cmd->add_flag("--json", a->json, "JSON output");
+        cmd->callback([a] { criteria_command(*a); });
+    }
+}
+
+}  // namespace fragkit::cli
