@@ -17,3 +17,5 @@ target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::analysis hdf5:
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(fragkit_tests PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_test(NAME cli.end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:fragkit>)

@@ -140,3 +140,36 @@ TEST(Run, AHistoryKilledMidRunIsReadable) {
 
 }  // namespace
 }  // namespace fragkit
+
+#include "solver/run/calibrate.h"
+
+namespace fragkit {
+namespace {
+
+TEST(Calibrate, RadiusMultiplierRecoversAKnownPeak) {
+    // Plant a target: the small grain's peak at lambda = 1.3; calibrate from lambda = 1.
+    CaseSpec c = parse_case(test::small_case_text(0.01), "cal.toml");
+    c.material.bond.radius_multiplier = 1.3;
+    RunOptions opt;
+    opt.history_path = temp_path("cal_target.h5");
+    const double target = run_case(c, opt).peak_load;
+    c.material.bond.radius_multiplier = 1.0;
+    CalibrationTarget t;
+    t.peak_load = target;
+    t.tolerance = 0.03;
+    t.max_iterations = 6;
+    const CalibrationResult r = calibrate(c, t, "radius", temp_path("cal_runs"));
+    ASSERT_TRUE(r.converged);
+    EXPECT_LE(r.steps.size(), 5u);
+    EXPECT_NEAR(r.steps.back().peak_load, target, 0.03 * target);
+    EXPECT_NEAR(r.calibrated.material.bond.radius_multiplier, 1.3, 0.1);
+    // Every Table 1 value is untouched in this mode.
+    EXPECT_EQ(r.calibrated.material.bond.tensile_strength, 1.3e6);
+    EXPECT_EQ(r.calibrated.material.bond.effective_modulus, 0.14e9);
+    const std::string text = calibrated_case_text(r, "cases/brazilian.toml", "cases/cal.toml");
+    EXPECT_NE(text.find("base = \"brazilian.toml\""), std::string::npos) << text;
+    EXPECT_NE(text.find("bond_radius_multiplier = "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fragkit
