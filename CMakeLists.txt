@@ -42,6 +42,7 @@ endif()
 
 add_subdirectory(solver)
 add_subdirectory(analysis)
+add_subdirectory(render)
 add_subdirectory(apps)
 
 if(FRAGKIT_BUILD_TESTS)

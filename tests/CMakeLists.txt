@@ -10,11 +10,14 @@ add_executable(fragkit_tests
   run/history_test.cpp
   run/run_test.cpp
   analysis/analysis_test.cpp
+  render/render_test.cpp
 )
 find_package(HDF5 REQUIRED COMPONENTS C)
-target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::analysis hdf5::hdf5 GTest::gtest_main
+target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::analysis fragkit::render hdf5::hdf5 GTest::gtest_main
                       fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Export the glewInit shim for VTK (render/egl_context.cpp).
+set_target_properties(fragkit_tests PROPERTIES ENABLE_EXPORTS ON)
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(fragkit_tests PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

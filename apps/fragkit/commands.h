@@ -12,6 +12,7 @@ void add_pack(CLI::App& app);
 void add_run(CLI::App& app);
 void add_calibrate(CLI::App& app);
 void add_analysis(CLI::App& app);
+void add_render(CLI::App& app);
 
 /// Exit codes: 0 ok, 1 failure while working, 2 bad input (nothing was done),
 /// 130 / 143 interrupted by SIGINT / SIGTERM.

@@ -77,6 +77,7 @@ inline Planted planted(const std::vector<double>& wall_angles,
     end.time = 1e-3;
     end.x = h.x0;
     end.wall_points.resize(3, h.walls.size());
+    for (std::size_t w = 0; w < h.walls.size(); ++w) end.wall_points.col(w) = h.walls[w].point;
     out.cut.assign(h.bonds(), 0);
     end.intact.assign(h.bonds(), 1);
     for (int b = 0; b < h.bonds(); ++b) {

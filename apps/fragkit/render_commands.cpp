@@ -1,0 +1,128 @@
+// Pictures and ParaView files from a saved history.
+//   fragkit render RUN.h5 [--at INSTANT] -o crack.png [--view axial|oblique]
+//                  [--color fragment|damage] [--size WxH]
+//   fragkit plot RUN.h5 [RUN2.h5 ...] -o fd.png [--csv FILE] [--title T]
+//   fragkit export RUN.h5 -o DIR/
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "commands.h"
+#include "render/render.h"
+
+namespace fragkit::cli {
+namespace {
+
+struct RenderArgs {
+    std::string history, at = "end", out, view = "axial", color = "fragment", size = "1200x1200";
+    std::string csv, title;
+    std::vector<std::string> histories;
+};
+
+bool parse_size(const std::string& s, int& w, int& h) {
+    return std::sscanf(s.c_str(), "%dx%d", &w, &h) == 2 && w >= 64 && h >= 64 && w <= 8192 &&
+           h <= 8192;
+}
+
+void render_command(const RenderArgs& a) {
+    CrackImageOptions o;
+    o.view = a.view;
+    o.color = a.color;
+    if (!parse_size(a.size, o.width, o.height)) {
+        std::fprintf(stderr, "fragkit render: --size: expected WxH (64..8192), got %s\n", a.size.c_str());
+        set_exit_code(2);
+        return;
+    }
+    try {
+        const auto t0 = std::chrono::steady_clock::now();
+        const History h = read_history(a.history);
+        const Instant at = resolve_instant(h, a.at);
+        const FragmentReport f = fragments(h, at, FragmentParams{0.05, false});
+        write_png(render_crack(h, at, f, o), a.out);
+        std::printf("wrote %s (%dx%d, %s view, %.2f s)\n", a.out.c_str(), o.width, o.height,
+                    o.view.c_str(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit render: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit render: %s\n", e.what());
+        set_exit_code(1);
+    }
+}
+
+void plot_command(const RenderArgs& a) {
+    try {
+        std::vector<Curve> curves;
+        for (const std::string& path : a.histories) curves.push_back(load_curve(read_history(path)));
+        ChartOptions o;
+        if (!a.title.empty()) o.title = a.title;
+        if (!parse_size(a.size, o.width, o.height)) o.width = 1200, o.height = 800;
+        write_png(render_chart(curves, o), a.out);
+        if (!a.csv.empty()) {
+            std::ofstream csv(a.csv);
+            csv << "case,travel_mm,load_kN\n";
+            for (const Curve& c : curves)
+                for (std::size_t k = 0; k < c.travel_mm.size(); ++k)
+                    csv << c.name << "," << c.travel_mm[k] << "," << c.load_kN[k] << "\n";
+        }
+        std::printf("wrote %s%s%s\n", a.out.c_str(), a.csv.empty() ? "" : " and ", a.csv.c_str());
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit plot: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit plot: %s\n", e.what());
+        set_exit_code(1);
+    }
+}
+
+void export_command(const RenderArgs& a) {
+    try {
+        const auto files = export_paraview(read_history(a.history), a.out);
+        std::printf("wrote %zu files in %s (open run.pvd in ParaView)\n", files.size(), a.out.c_str());
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit export: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit export: %s\n", e.what());
+        set_exit_code(1);
+    }
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+    {
+        auto a = std::make_shared<RenderArgs>();
+        CLI::App* cmd = app.add_subcommand("render", "crack-pattern image of an instant (PNG, headless)");
+        cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("-o,--out", a->out, "PNG to write")->required();
+        cmd->add_option("--view", a->view, "axial | oblique")
+            ->check(CLI::IsMember({"axial", "oblique"}))->capture_default_str();
+        cmd->add_option("--color", a->color, "fragment | damage")
+            ->check(CLI::IsMember({"fragment", "damage"}))->capture_default_str();
+        cmd->add_option("--size", a->size, "WxH pixels")->capture_default_str();
+        cmd->callback([a] { render_command(*a); });
+    }
+    {
+        auto a = std::make_shared<RenderArgs>();
+        a->size = "1200x800";
+        CLI::App* cmd = app.add_subcommand("plot", "load against displacement for one or many runs");
+        cmd->add_option("histories", a->histories, "fracture histories")->required();
+        cmd->add_option("-o,--out", a->out, "PNG to write")->required();
+        cmd->add_option("--csv", a->csv, "also write the data behind the chart");
+        cmd->add_option("--title", a->title, "chart title");
+        cmd->add_option("--size", a->size, "WxH pixels")->capture_default_str();
+        cmd->callback([a] { plot_command(*a); });
+    }
+    {
+        auto a = std::make_shared<RenderArgs>();
+        CLI::App* cmd = app.add_subcommand("export", "ParaView files (.vtp per snapshot, .pvd)");
+        cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+        cmd->add_option("-o,--out", a->out, "directory to write")->required();
+        cmd->callback([a] { export_command(*a); });
+    }
+}
+
+}  // namespace fragkit::cli

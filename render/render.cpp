@@ -1,0 +1,465 @@
+// VTK scenes on the headless EGL context (deps.md 2b): a vtkGenericOpenGLRenderWindow told to
+// use the current context, drawn, and read back with vtkWindowToImageFilter.
+#include "render.h"
+
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkAxis.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkCubeSource.h>
+#include <vtkCylinderSource.h>
+#include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkPlotPoints.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkTable.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkTransform.h>
+#include <vtkTransformPolyDataFilter.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <cstring>
+#include <stdexcept>
+
+#include "render/egl_context.h"
+
+namespace fragkit {
+namespace {
+
+// One context for the process, alive until exit: every VTK object that used it is local to a
+// function and gone before then (deps.md pitfall 2).
+EglContext& context() {
+    static EglContext ctx;
+    return ctx;
+}
+
+vtkSmartPointer<vtkGenericOpenGLRenderWindow> make_window(int w, int h) {
+    context().make_current();
+    auto win = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+    win->SetSize(w, h);
+    win->SetReadyForRendering(true);
+    win->SetIsCurrent(true);
+    win->SetMapped(1);
+    win->SetFrameBlitModeToNoBlit();
+    win->SetMultiSamples(0);
+    win->InitializeFromCurrentContext();
+    return win;
+}
+
+Image grab(vtkRenderWindow* win) {
+    vtkNew<vtkWindowToImageFilter> f;
+    f->SetInput(win);
+    f->ReadFrontBufferOff();
+    f->SetInputBufferTypeToRGB();
+    f->Update();
+    vtkImageData* img = f->GetOutput();
+    int dims[3];
+    img->GetDimensions(dims);
+    Image out;
+    out.width = dims[0];
+    out.height = dims[1];
+    out.rgb.resize(3 * static_cast<std::size_t>(dims[0]) * dims[1]);
+    const auto* src = static_cast<const unsigned char*>(img->GetScalarPointer());
+    for (int y = 0; y < dims[1]; ++y)  // VTK's rows run bottom-up
+        std::memcpy(&out.rgb[3 * static_cast<std::size_t>(y) * dims[0]],
+                    src + 3 * static_cast<std::size_t>(dims[1] - 1 - y) * dims[0], 3 * dims[0]);
+    return out;
+}
+
+void set_rgb(vtkProperty* p, const std::array<int, 3>& c) {
+    p->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+}
+
+vtkSmartPointer<vtkTextActor> text(const std::string& s, int x, int y, int size,
+                                   const std::array<int, 3>& c = {0, 0, 0}) {
+    auto t = vtkSmartPointer<vtkTextActor>::New();
+    t->SetInput(s.c_str());
+    t->SetDisplayPosition(x, y);
+    t->GetTextProperty()->SetFontSize(size);
+    t->GetTextProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    return t;
+}
+
+// A filled rectangle or a line in display coordinates.
+vtkSmartPointer<vtkActor2D> overlay(const std::vector<std::array<double, 2>>& pts, bool filled,
+                                    const std::array<int, 3>& c, double width = 1) {
+    vtkNew<vtkPoints> p;
+    for (const auto& q : pts) p->InsertNextPoint(q[0], q[1], 0);
+    vtkNew<vtkCellArray> cells;
+    cells->InsertNextCell(static_cast<vtkIdType>(pts.size()));
+    for (vtkIdType k = 0; k < static_cast<vtkIdType>(pts.size()); ++k) cells->InsertCellPoint(k);
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(p);
+    if (filled) poly->SetPolys(cells);
+    else poly->SetLines(cells);
+    vtkNew<vtkPolyDataMapper2D> m;
+    m->SetInputData(poly);
+    auto a = vtkSmartPointer<vtkActor2D>::New();
+    a->SetMapper(m);
+    a->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    a->GetProperty()->SetLineWidth(width);
+    return a;
+}
+
+std::array<int, 3> ball_colour(const FragmentReport& f, int ball) {
+    const Fragment& frag = f.fragments[f.fragment_of[ball]];
+    if (frag.mass_fraction >= f.main_fraction - 1e-12 && frag.id < 8)
+        return palette::kFragments[frag.id];
+    return palette::kDebris;
+}
+
+}  // namespace
+
+void write_png(const Image& image, const std::string& path) {
+    vtkNew<vtkImageData> img;
+    img->SetDimensions(image.width, image.height, 1);
+    img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    auto* dst = static_cast<unsigned char*>(img->GetScalarPointer());
+    for (int y = 0; y < image.height; ++y)
+        std::memcpy(dst + 3 * static_cast<std::size_t>(image.height - 1 - y) * image.width,
+                    &image.rgb[3 * static_cast<std::size_t>(y) * image.width], 3 * image.width);
+    vtkNew<vtkPNGWriter> w;
+    w->SetFileName(path.c_str());
+    w->SetInputData(img);
+    w->Write();
+    if (w->GetErrorCode() != 0) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
+Image render_crack(const History& h, const Instant& at, const FragmentReport& frags,
+                   const CrackImageOptions& o) {
+    const Eigen::Matrix3Xd& x = at.positions->x;
+    const int n = h.balls();
+    // Grain centre and radius from the specimen, for the camera and the scale.
+    const Vec3 c = h.x0.rowwise().mean();
+    double R = 0, zmax = -1e300;
+    for (int k = 0; k < n; ++k) {
+        R = std::max(R, std::hypot(h.x0(0, k) - c.x(), h.x0(1, k) - c.y()) + h.radius[k]);
+        zmax = std::max(zmax, h.x0(2, k) + h.radius[k]);
+    }
+    const double length = 2 * (zmax - c.z());
+
+    // Damage: the share of each ball's bonds that are broken.
+    std::vector<int> bonds_of(n, 0), broken_of(n, 0);
+    for (int b = 0; b < h.bonds(); ++b)
+        for (int k : {h.bond_i[b], h.bond_j[b]}) {
+            ++bonds_of[k];
+            broken_of[k] += !at.intact[b];
+        }
+    vtkNew<vtkPoints> ball_pts;
+    vtkNew<vtkDoubleArray> ball_scale;
+    ball_scale->SetName("scale");
+    vtkNew<vtkUnsignedCharArray> ball_rgb;
+    ball_rgb->SetName("colors");
+    ball_rgb->SetNumberOfComponents(3);
+    for (int k = 0; k < n; ++k) {
+        ball_pts->InsertNextPoint(x(0, k), x(1, k), x(2, k));
+        ball_scale->InsertNextValue(2 * h.radius[k] * o.ball_scale);
+        std::array<int, 3> col = ball_colour(frags, k);
+        if (o.color == "damage") {
+            const double d = bonds_of[k] ? double(broken_of[k]) / bonds_of[k] : 0.0;
+            col = {static_cast<int>(235 - 20 * d), static_cast<int>(235 - 160 * d),
+                   static_cast<int>(235 - 215 * d)};
+        }
+        ball_rgb->InsertNextTypedTuple(std::array<unsigned char, 3>{
+            static_cast<unsigned char>(col[0]), static_cast<unsigned char>(col[1]),
+            static_cast<unsigned char>(col[2])}.data());
+    }
+    vtkNew<vtkPolyData> balls;
+    balls->SetPoints(ball_pts);
+    balls->GetPointData()->AddArray(ball_scale);
+    balls->GetPointData()->AddArray(ball_rgb);
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetRadius(0.5);
+    sphere->SetThetaResolution(14);
+    sphere->SetPhiResolution(10);
+    vtkNew<vtkGlyph3DMapper> ball_mapper;
+    ball_mapper->SetInputData(balls);
+    ball_mapper->SetSourceConnection(sphere->GetOutputPort());
+    ball_mapper->SetScaleArray("scale");
+    ball_mapper->SetScaleModeToScaleByMagnitude();
+    ball_mapper->SetScalarModeToUsePointFieldData();
+    ball_mapper->SelectColorArray("colors");
+    ball_mapper->SetColorModeToDirectScalars();
+    ball_mapper->ScalarVisibilityOn();
+    vtkNew<vtkActor> ball_actor;
+    ball_actor->SetMapper(ball_mapper);
+    ball_actor->GetProperty()->SetAmbient(0.55);
+    ball_actor->GetProperty()->SetDiffuse(0.45);
+    ball_actor->GetProperty()->SetSpecular(0.0);
+
+    // Broken bonds: a disc across each contact (its plane is the crack surface), by mode.
+    std::vector<BondState> mode(h.bonds(), BondState::Intact);
+    for (const BondBreakEvent& e : h.events) mode[e.bond] = e.mode;
+    vtkNew<vtkPoints> crack_pts;
+    vtkNew<vtkDoubleArray> crack_scale, crack_normal;
+    crack_scale->SetName("scale");
+    crack_normal->SetName("normal");
+    crack_normal->SetNumberOfComponents(3);
+    vtkNew<vtkUnsignedCharArray> crack_rgb;
+    crack_rgb->SetName("colors");
+    crack_rgb->SetNumberOfComponents(3);
+    int tensile = 0, shear = 0;
+    for (int b = 0; b < h.bonds(); ++b) {
+        if (at.intact[b]) continue;
+        const int i = h.bond_i[b], j = h.bond_j[b];
+        Vec3 d = x.col(j) - x.col(i);
+        const double dist = d.norm();
+        d /= dist;
+        const double gap = dist - h.radius[i] - h.radius[j];
+        const Vec3 p = x.col(i) + (h.radius[i] + 0.5 * gap) * d;
+        crack_pts->InsertNextPoint(p.x(), p.y(), p.z());
+        crack_normal->InsertNextTuple3(d.x(), d.y(), d.z());
+        crack_scale->InsertNextValue(1.2 * std::min(h.radius[i], h.radius[j]));
+        const bool is_shear = mode[b] == BondState::BrokenShear;
+        (is_shear ? shear : tensile)++;
+        const auto& col = is_shear ? palette::kShear : palette::kTensile;
+        crack_rgb->InsertNextTypedTuple(std::array<unsigned char, 3>{
+            static_cast<unsigned char>(col[0]), static_cast<unsigned char>(col[1]),
+            static_cast<unsigned char>(col[2])}.data());
+    }
+    vtkNew<vtkPolyData> cracks;
+    cracks->SetPoints(crack_pts);
+    cracks->GetPointData()->AddArray(crack_scale);
+    cracks->GetPointData()->AddArray(crack_normal);
+    cracks->GetPointData()->AddArray(crack_rgb);
+    vtkNew<vtkCylinderSource> disc;  // axis along y; turned onto x, the glyph's direction axis
+    disc->SetRadius(0.5);
+    disc->SetHeight(0.12);
+    disc->SetResolution(18);
+    vtkNew<vtkTransform> to_x;
+    to_x->RotateZ(-90);
+    vtkNew<vtkTransformPolyDataFilter> disc_x;
+    disc_x->SetTransform(to_x);
+    disc_x->SetInputConnection(disc->GetOutputPort());
+    vtkNew<vtkGlyph3DMapper> crack_mapper;
+    crack_mapper->SetInputData(cracks);
+    crack_mapper->SetSourceConnection(disc_x->GetOutputPort());
+    crack_mapper->SetScaleArray("scale");
+    crack_mapper->SetScaleModeToScaleByMagnitude();
+    crack_mapper->SetOrientationArray("normal");
+    crack_mapper->SetOrientationModeToDirection();
+    crack_mapper->SetScalarModeToUsePointFieldData();
+    crack_mapper->SelectColorArray("colors");
+    crack_mapper->SetColorModeToDirectScalars();
+    crack_mapper->ScalarVisibilityOn();
+    vtkNew<vtkActor> crack_actor;
+    crack_actor->SetMapper(crack_mapper);
+    crack_actor->GetProperty()->SetAmbient(1.0);  // flat: the mode colours stay exact
+    crack_actor->GetProperty()->SetDiffuse(0.0);
+    crack_actor->GetProperty()->SetSpecular(0.0);
+
+    vtkNew<vtkRenderer> base, top;
+    base->SetBackground(1, 1, 1);
+    base->SetLayer(0);
+    top->SetLayer(1);
+    base->AddActor(ball_actor);
+    top->AddActor(crack_actor);  // on its own layer: cracks inside the grain stay visible
+    for (std::size_t w = 0; w < h.walls.size(); ++w) {
+        const WallRecord& wr = h.walls[w];
+        const Vec3 pt = at.positions->wall_points.cols() > static_cast<long>(w)
+                            ? Vec3(at.positions->wall_points.col(w))
+                            : wr.point;
+        const double angle = std::atan2(wr.normal.y(), wr.normal.x()) * 180 / kPi;
+        vtkNew<vtkActor> a;
+        if (wr.kind == "plate") {
+            vtkNew<vtkCubeSource> cube;
+            const double thick = 0.05 * R;
+            cube->SetXLength(thick);
+            cube->SetYLength(1.4 * R);
+            cube->SetZLength(length);
+            vtkNew<vtkPolyDataMapper> m;
+            m->SetInputConnection(cube->GetOutputPort());
+            a->SetMapper(m);
+            a->SetOrientation(0, 0, angle);
+            const Vec3 centre = pt - 0.5 * thick * wr.normal;
+            a->SetPosition(centre.x(), centre.y(), c.z());
+        } else {
+            vtkNew<vtkCylinderSource> cyl;
+            cyl->SetRadius(wr.radius);
+            cyl->SetHeight(length);
+            cyl->SetResolution(72);
+            vtkNew<vtkPolyDataMapper> m;
+            m->SetInputConnection(cyl->GetOutputPort());
+            a->SetMapper(m);
+            a->RotateX(90);  // the source's axis is y; walls have theirs along z
+            a->SetPosition(pt.x(), pt.y(), c.z());
+        }
+        set_rgb(a->GetProperty(), palette::kWall);
+        // Seen from the side a wall would hide the grain: draw it translucent there.
+        if (o.view == "oblique") a->GetProperty()->SetOpacity(0.3);
+        base->AddActor(a);
+    }
+    vtkCamera* cam = base->GetActiveCamera();
+    cam->ParallelProjectionOn();
+    cam->SetFocalPoint(c.x(), c.y(), c.z());
+    cam->SetPosition(c.x(), c.y(), c.z() + 20 * R);
+    cam->SetViewUp(0, 1, 0);
+    const double aspect = double(o.width) / o.height;
+    const double scale = 1.45 * R * std::max(1.0, 1.0 / aspect);
+    cam->SetParallelScale(scale);
+    if (o.view == "oblique") {
+        cam->Elevation(-50);
+        cam->Azimuth(20);
+        cam->OrthogonalizeViewUp();
+    }
+    base->ResetCameraClippingRange(c.x() - 3 * R, c.x() + 3 * R, c.y() - 3 * R, c.y() + 3 * R,
+                                   c.z() - 3 * R - length, c.z() + 3 * R + length);
+    top->SetActiveCamera(cam);
+
+    // Title, legend and scale bar, in pixels.
+    const int fs = std::max(12, std::min(o.width, o.height) / 42);
+    char buf[256];
+    std::string title = o.title;
+    if (title.empty()) {
+        std::snprintf(buf, sizeof buf, "%s  |  %s (t = %.4g s)  |  load %.3f kN  |  travel %.3f mm",
+                      h.case_name.c_str(), at.label.c_str(), at.time, at.load / 1e3, at.travel * 1e3);
+        title = buf;
+    }
+    top->AddViewProp(text(title, fs / 2, o.height - fs - fs / 2, fs));
+    const int lx = fs / 2, ly = fs / 2;
+    auto swatch = [&](int y, const std::array<int, 3>& col, const std::string& label) {
+        top->AddViewProp(overlay({{double(lx), double(y)}, {double(lx + fs), double(y)},
+                                  {double(lx + fs), double(y + fs)}, {double(lx), double(y + fs)}},
+                                 true, col));
+        top->AddViewProp(text(label, lx + fs + fs / 2, y, fs * 4 / 5));
+    };
+    swatch(ly + 2 * (fs + fs / 3), palette::kTensile, "tensile break (" + std::to_string(tensile) + ")");
+    swatch(ly + (fs + fs / 3), palette::kShear, "shear break (" + std::to_string(shear) + ")");
+    std::snprintf(buf, sizeof buf, "main fragments (>= %.0f%% of the mass): %d; grey: debris",
+                  100 * frags.main_fraction, frags.main_fragments);
+    swatch(ly, palette::kFragments[0], o.color == "damage" ? "balls: share of bonds broken" : buf);
+    // Parallel projection: the view is 2 * scale metres tall.
+    const double px_per_m = o.height / (2 * scale);
+    const double bar = 0.01 * px_per_m;
+    const double bx = o.width - bar - 2 * fs, by = 1.5 * fs;
+    top->AddViewProp(overlay({{bx, by}, {bx + bar, by}, {bx + bar, by + fs / 3.0}, {bx, by + fs / 3.0}},
+                             true, {0, 0, 0}));
+    top->AddViewProp(text("10 mm", static_cast<int>(bx + bar / 2 - fs), static_cast<int>(by + fs / 2), fs * 4 / 5));
+
+    base->SetUseDepthPeeling(true);  // translucent walls composite correctly
+    base->SetMaximumNumberOfPeels(4);
+    auto win = make_window(o.width, o.height);
+    win->SetAlphaBitPlanes(1);
+    win->SetNumberOfLayers(2);
+    win->AddRenderer(base);
+    win->AddRenderer(top);
+    win->Render();
+    return grab(win);
+}
+
+Curve load_curve(const History& h) {
+    Curve c;
+    c.name = h.case_name;
+    for (const SeriesRow& r : h.series) {
+        c.travel_mm.push_back(1e3 * r.travel[h.top_wall]);
+        c.load_kN.push_back(1e-3 * r.force[h.top_wall]);
+    }
+    return c;
+}
+
+Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, ChartGeometry* g) {
+    auto win = make_window(o.width, o.height);
+    vtkNew<vtkContextView> view;
+    view->SetRenderWindow(win);
+    view->GetRenderer()->SetBackground(1, 1, 1);
+    vtkNew<vtkChartXY> chart;
+    view->GetScene()->AddItem(chart);
+    chart->SetTitle(o.title);
+    chart->GetTitleProperties()->SetFontSize(std::max(14, o.height / 30));
+    chart->SetShowLegend(true);
+    double xmax = 0, ymax = 0;
+    for (const Curve& c : curves) {
+        for (double v : c.travel_mm) xmax = std::max(xmax, v);
+        for (double v : c.load_kN) ymax = std::max(ymax, v);
+    }
+    xmax = xmax > 0 ? 1.05 * xmax : 1;
+    ymax = ymax > 0 ? 1.1 * ymax : 1;
+    vtkNew<vtkTable> marks;
+    {
+        vtkNew<vtkDoubleArray> mx, my;
+        mx->SetName("travel at peak (mm)");
+        my->SetName("peak");
+        marks->AddColumn(mx);
+        marks->AddColumn(my);
+    }
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+        const Curve& c = curves[k];
+        vtkNew<vtkTable> t;
+        vtkNew<vtkDoubleArray> xs, ys;
+        xs->SetName("travel (mm)");
+        ys->SetName(c.name.c_str());
+        t->AddColumn(xs);
+        t->AddColumn(ys);
+        t->SetNumberOfRows(static_cast<vtkIdType>(c.travel_mm.size()));
+        std::size_t peak = 0;
+        for (std::size_t r = 0; r < c.travel_mm.size(); ++r) {
+            t->SetValue(static_cast<vtkIdType>(r), 0, c.travel_mm[r]);
+            t->SetValue(static_cast<vtkIdType>(r), 1, c.load_kN[r]);
+            if (c.load_kN[r] > c.load_kN[peak]) peak = r;
+        }
+        vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+        line->SetInputData(t, 0, 1);
+        const auto& col = palette::kFragments[k % palette::kFragments.size()];
+        line->SetColor(static_cast<unsigned char>(col[0]), static_cast<unsigned char>(col[1]),
+                       static_cast<unsigned char>(col[2]), 255);
+        line->SetWidth(2.5);
+        if (o.mark_peaks && !c.travel_mm.empty()) {
+            const vtkIdType r = marks->GetNumberOfRows();
+            marks->InsertNextBlankRow();
+            marks->SetValue(r, 0, c.travel_mm[peak]);
+            marks->SetValue(r, 1, c.load_kN[peak]);
+        }
+    }
+    if (o.mark_peaks && marks->GetNumberOfRows() > 0) {
+        auto* pts = vtkPlotPoints::SafeDownCast(chart->AddPlot(vtkChart::POINTS));
+        pts->SetInputData(marks, 0, 1);
+        pts->SetColor(255, 0, 255, 255);  // magenta: used for nothing else
+        pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+        pts->SetMarkerSize(14);
+    }
+    vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
+    bottom->SetTitle("top-wall travel (mm)");
+    bottom->SetBehavior(vtkAxis::FIXED);
+    bottom->SetRange(0, xmax);
+    vtkAxis* left = chart->GetAxis(vtkAxis::LEFT);
+    left->SetTitle("load (kN)");
+    left->SetBehavior(vtkAxis::FIXED);
+    left->SetRange(0, ymax);
+    for (vtkAxis* a : {bottom, left}) {
+        a->GetTitleProperties()->SetFontSize(std::max(12, o.height / 40));
+        a->GetLabelProperties()->SetFontSize(std::max(10, o.height / 50));
+    }
+    win->Render();
+    if (g) {
+        g->x_min = bottom->GetMinimum();
+        g->x_max = bottom->GetMaximum();
+        g->px_min = bottom->GetPoint1()[0];
+        g->px_max = bottom->GetPoint2()[0];
+    }
+    return grab(win);
+}
+
+}  // namespace fragkit
