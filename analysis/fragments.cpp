@@ -36,6 +36,19 @@ std::vector<int> connected_components(int n, const std::vector<int>& bond_i,
     return label;
 }
 
+std::vector<double> ball_damage(const History& h, const std::vector<std::uint8_t>& intact) {
+    std::vector<int> bonds_of(h.balls(), 0), broken_of(h.balls(), 0);
+    for (int b = 0; b < h.bonds(); ++b)
+        for (int k : {h.bond_i[b], h.bond_j[b]}) {
+            ++bonds_of[k];
+            broken_of[k] += !intact[b];
+        }
+    std::vector<double> d(h.balls(), 0.0);
+    for (int k = 0; k < h.balls(); ++k)
+        if (bonds_of[k]) d[k] = static_cast<double>(broken_of[k]) / bonds_of[k];
+    return d;
+}
+
 FragmentReport fragments(const History& h, const Instant& at, const FragmentParams& p) {
     const int n = h.balls();
     int count = 0;

@@ -50,4 +50,7 @@ std::vector<int> connected_components(int n, const std::vector<int>& bond_i,
 
 FragmentReport fragments(const History& h, const Instant& at, const FragmentParams& p = {});
 
+/// Per ball, the share of its installed bonds that are broken (0 for a ball with none).
+std::vector<double> ball_damage(const History& h, const std::vector<std::uint8_t>& intact);
+
 }  // namespace fragkit

@@ -56,17 +56,12 @@ std::vector<std::string> export_paraview(const History& h, const std::string& di
         damage->SetName("damage");
         vtkNew<vtkIntArray> fragment;
         fragment->SetName("fragment");
-        std::vector<int> bonds_of(h.balls(), 0), broken_of(h.balls(), 0);
-        for (int b = 0; b < h.bonds(); ++b)
-            for (int i : {h.bond_i[b], h.bond_j[b]}) {
-                ++bonds_of[i];
-                broken_of[i] += !s.intact[b];
-            }
+        const std::vector<double> ball_dmg = ball_damage(h, s.intact);
         for (int i = 0; i < h.balls(); ++i) {
             pts->InsertNextPoint(s.x(0, i), s.x(1, i), s.x(2, i));
             radius->InsertNextValue(h.radius[i]);
             fragment->InsertNextValue(f.fragment_of[i]);
-            damage->InsertNextValue(bonds_of[i] ? double(broken_of[i]) / bonds_of[i] : 0.0);
+            damage->InsertNextValue(ball_dmg[i]);
         }
         vtkNew<vtkCellArray> lines;
         for (int b = 0; b < h.bonds(); ++b) {

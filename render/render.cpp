@@ -161,13 +161,7 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     }
     const double length = 2 * (zmax - c.z());
 
-    // Damage: the share of each ball's bonds that are broken.
-    std::vector<int> bonds_of(n, 0), broken_of(n, 0);
-    for (int b = 0; b < h.bonds(); ++b)
-        for (int k : {h.bond_i[b], h.bond_j[b]}) {
-            ++bonds_of[k];
-            broken_of[k] += !at.intact[b];
-        }
+    const std::vector<double> damage = ball_damage(h, at.intact);
     vtkNew<vtkPoints> ball_pts;
     vtkNew<vtkDoubleArray> ball_scale;
     ball_scale->SetName("scale");
@@ -179,7 +173,7 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
         ball_scale->InsertNextValue(2 * h.radius[k] * o.ball_scale);
         std::array<int, 3> col = ball_colour(frags, k);
         if (o.color == "damage") {
-            const double d = bonds_of[k] ? double(broken_of[k]) / bonds_of[k] : 0.0;
+            const double d = damage[k];
             col = {static_cast<int>(235 - 20 * d), static_cast<int>(235 - 160 * d),
                    static_cast<int>(235 - 215 * d)};
         }
@@ -395,8 +389,19 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
         for (double v : c.travel_mm) xmax = std::max(xmax, v);
         for (double v : c.load_kN) ymax = std::max(ymax, v);
     }
-    xmax = xmax > 0 ? 1.05 * xmax : 1;
-    ymax = ymax > 0 ? 1.1 * ymax : 1;
+    double xmin = 0, ymin = 0;
+    if (!o.lines) {  // a probability plot: data of either sign, axes fitted around it
+        xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+        for (const Curve& c : curves) {
+            for (double v : c.travel_mm) xmin = std::min(xmin, v), xmax = std::max(xmax, v);
+            for (double v : c.load_kN) ymin = std::min(ymin, v), ymax = std::max(ymax, v);
+        }
+        const double dx = std::max(xmax - xmin, 1e-3), dy = std::max(ymax - ymin, 1e-3);
+        xmin -= 0.1 * dx, xmax += 0.1 * dx, ymin -= 0.1 * dy, ymax += 0.1 * dy;
+    } else {
+        xmax = xmax > 0 ? 1.05 * xmax : 1;
+        ymax = ymax > 0 ? 1.1 * ymax : 1;
+    }
     vtkNew<vtkTable> marks;
     {
         vtkNew<vtkDoubleArray> mx, my;
@@ -420,7 +425,7 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
             t->SetValue(static_cast<vtkIdType>(r), 1, c.load_kN[r]);
             if (c.load_kN[r] > c.load_kN[peak]) peak = r;
         }
-        vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+        vtkPlot* line = chart->AddPlot(o.lines ? vtkChart::LINE : vtkChart::POINTS);
         line->SetInputData(t, 0, 1);
         const auto& col = palette::kFragments[k % palette::kFragments.size()];
         line->SetColor(static_cast<unsigned char>(col[0]), static_cast<unsigned char>(col[1]),
@@ -441,13 +446,13 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
         pts->SetMarkerSize(14);
     }
     vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
-    bottom->SetTitle("top-wall travel (mm)");
+    bottom->SetTitle(o.x_title);
     bottom->SetBehavior(vtkAxis::FIXED);
-    bottom->SetRange(0, xmax);
+    bottom->SetRange(xmin, xmax);
     vtkAxis* left = chart->GetAxis(vtkAxis::LEFT);
-    left->SetTitle("load (kN)");
+    left->SetTitle(o.y_title);
     left->SetBehavior(vtkAxis::FIXED);
-    left->SetRange(0, ymax);
+    left->SetRange(ymin, ymax);
     for (vtkAxis* a : {bottom, left}) {
         a->GetTitleProperties()->SetFontSize(std::max(12, o.height / 40));
         a->GetLabelProperties()->SetFontSize(std::max(10, o.height / 50));

@@ -54,7 +54,9 @@ struct Curve {
 struct ChartOptions {
     int width = 1200, height = 800;
     std::string title = "Load against displacement";
+    std::string x_title = "top-wall travel (mm)", y_title = "load (kN)";
     bool mark_peaks = true;
+    bool lines = true;  ///< false: points only (a probability plot)
 };
 
 /// Where the chart's x axis landed, for checking marks against data.

@@ -3,8 +3,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
-#include "solver/history/history.h"
+#include "solver/run/run.h"
 
 namespace fragkit::cli {
 
@@ -13,6 +14,10 @@ void add_run(CLI::App& app);
 void add_calibrate(CLI::App& app);
 void add_analysis(CLI::App& app);
 void add_render(CLI::App& app);
+void add_study(CLI::App& app);
+
+/// The JSON summary of a run (fragkit run --json, summary.json).
+nlohmann::json summary_json(const RunSummary& s, const std::string& history);
 
 /// Exit codes: 0 ok, 1 failure while working, 2 bad input (nothing was done),
 /// 130 / 143 interrupted by SIGINT / SIGTERM.

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     fragkit::cli::add_calibrate(app);
     fragkit::cli::add_analysis(app);
     fragkit::cli::add_render(app);
+    fragkit::cli::add_study(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -35,6 +35,8 @@ nlohmann::json packing_json(const PackingReport& r) {
             {"seconds", r.seconds}};
 }
 
+}  // namespace
+
 nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
     nlohmann::json walls = nlohmann::json::array();
     for (const WallSummary& w : s.walls)
@@ -62,6 +64,8 @@ nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
     if (!s.error.empty()) j["error"] = s.error;
     return j;
 }
+
+namespace {
 
 void print_summary(const RunSummary& s, const std::string& history) {
     std::printf("case %s: %d balls, %d bonds, %ld steps of %.3g s, %.1f s wall time\n",
@@ -185,7 +189,9 @@ void pack_command(const PackArgs& a) {
     const bool tty = isatty(fileno(stderr));
     Packing p;
     try {
-        p = grain_packing(c, [tty](long cycle, const char* phase, double overlap) {
+        // The raw packing, as `run` makes it before ordering and centring: a case that names
+        // this file then runs bitwise as it would have packing for itself.
+        p = make_packing(c.packing, c.material.contact, [tty](long cycle, const char* phase, double overlap) {
             if (tty)
                 std::fprintf(stderr, "\rfragkit pack: cycle %ld  %s  mean overlap %.3e m   ", cycle,
                              phase, overlap);

@@ -100,19 +100,26 @@ SeriesRow sample(const Simulation& sim) {
 }  // namespace
 
 Packing grain_packing(const CaseSpec& c, const PackingProgress& progress) {
-    Packing p;
+    // The raw packing (made here, or the ball list a case names, which `fragkit pack` and
+    // `fragkit study` write raw), then the same three steps either way, so a case run from a
+    // saved packing gives bitwise the history it gives when it packs for itself.
+    Packing raw;
     if (c.packing_file.empty()) {
-        p = make_packing(c.packing, c.material.contact, progress);
+        raw = make_packing(c.packing, c.material.contact, progress);
     } else {
-        BallList list = read_ball_list(c.packing_file, c.packing_axes);
-        const std::vector<int> order = spatial_order(list.centres, 2 * list.radii[0]);
-        for (int k : order) {
-            p.centres.push_back(list.centres[k]);
-            p.radii.push_back(list.radii[k]);
-        }
-        p.report.balls = static_cast<int>(p.centres.size());
+        const BallList list = read_ball_list(c.packing_file, c.packing_axes);
+        raw.centres = list.centres;
+        raw.radii = list.radii;
+        raw.report.balls = static_cast<int>(raw.centres.size());
     }
-    // Centre on the z axis (the loading walls are placed about it).
+    // 1. Neighbours together in memory.
+    Packing p;
+    p.report = raw.report;
+    for (int k : spatial_order(raw.centres, 2 * raw.radii[0])) {
+        p.centres.push_back(raw.centres[k]);
+        p.radii.push_back(raw.radii[k]);
+    }
+    // 2. Centred on the z axis (the loading walls are placed about it); 3. rotated about z.
     Vec3 mean = Vec3::Zero();
     for (const Vec3& x : p.centres) mean += x;
     mean /= static_cast<double>(p.centres.size());

@@ -48,8 +48,9 @@ struct RunSummary {
     std::string error;  ///< set when the solver stopped on a problem (stop_reason "error")
 };
 
-/// The grain's balls for a case: a packing made here, or the case's packing file, centred on
-/// the z axis and rotated by rotation_deg. Throws InputError for a bad packing file.
+/// The grain's balls for a case: a packing made here, or the case's packing file, put in
+/// spatial order, centred on the z axis and rotated by rotation_deg. Throws InputError for a
+/// bad packing file.
 Packing grain_packing(const CaseSpec& c, const PackingProgress& progress = {});
 
 /// Run the case, writing the history to options.history_path as it goes.

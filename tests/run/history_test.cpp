@@ -1,6 +1,8 @@
 // The fracture history: round trip, and clear errors for files that are not (complete)
 // histories.
 #include <gtest/gtest.h>
+
+#include "test_paths.h"
 #include <hdf5.h>
 
 #include <filesystem>
@@ -13,11 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string temp_path(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / "fragkit_tests";
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
+using test::temp_path;
 
 History planted_history() {
     History h;

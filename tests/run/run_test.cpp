@@ -1,6 +1,8 @@
 // The run driver on small specimens: packing determinism, quasi-static loading, a history a
 // killed run leaves behind.
 #include <gtest/gtest.h>
+
+#include "test_paths.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,11 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string temp_path(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / "fragkit_tests";
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
+using test::temp_path;
 
 TEST(Packing, SameSeedSameBallsAndBonds) {
     PackingParams p;

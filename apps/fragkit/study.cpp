@@ -1,0 +1,477 @@
+// fragkit study DIR -o REPORT/ [--jobs N] [--seeds K]: every case in DIR, packings built once
+// and shared, cases run in parallel, finished cases skipped (an interrupted study resumes),
+// then a report: tables (HTML, CSV, JSON), load-displacement charts per series, crack images,
+// the Brazilian calibration against its target, criteria, and a summary written from the
+// numbers.
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "analysis/crack_modes.h"
+#include "analysis/criteria.h"
+#include "analysis/fragments.h"
+#include "commands.h"
+#include "render/render.h"
+#include "solver/run/run.h"
+
+namespace fragkit::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct StudyArgs {
+    std::string dir, out;
+    int jobs = 0, seeds = 1;
+    bool json = false;
+};
+
+struct Job {
+    CaseSpec spec;
+    std::string base_name;  ///< the case's name without the seed suffix
+    int seed_index = 0;
+    fs::path dir;           ///< REPORT/cases/NAME
+};
+
+// A name for a packing's parameters: cases that pack alike share one file.
+std::string packing_key(const CaseSpec& c) {
+    const PackingParams& p = c.packing;
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%d|%.17g|%.17g|%.17g|%.17g|%.17g|%.17g|%llu|%.17g|%.17g|%.17g",
+                  static_cast<int>(p.shape), p.diameter, p.height, p.ball_radius, p.radius_spread,
+                  p.density, p.porosity, static_cast<unsigned long long>(p.seed), p.target_overlap,
+                  c.material.contact.effective_modulus, c.material.contact.stiffness_ratio);
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+    for (const char* q = buf; *q; ++q) h = (h ^ static_cast<unsigned char>(*q)) * 1099511628211ull;
+    char name[64];
+    std::snprintf(name, sizeof name, "packing_%016llx.txt", static_cast<unsigned long long>(h));
+    return name;
+}
+
+// Runs `work(k)` for k in [0, n) on `jobs` threads, each with `threads` OpenMP threads.
+void parallel(int n, int jobs, int threads, const std::function<void(int)>& work) {
+    std::atomic<int> next{0};
+    std::vector<std::thread> pool;
+    for (int j = 0; j < std::max(1, std::min(jobs, n)); ++j)
+        pool.emplace_back([&] {
+            omp_set_num_threads(threads);
+            for (int k; (k = next++) < n;) work(k);
+        });
+    for (std::thread& t : pool) t.join();
+}
+
+struct Row {
+    std::string name, base, kind;
+    int walls = 0, seed = 0;
+    double peak = 0, travel = 0;
+    int main_fragments = 0, tensile = 0, shear = 0;
+    std::string mode, tsoungui, sukumaran;
+    double tsoungui_ratio = 0;
+    std::string history, crack_peak, crack_end;
+    Curve curve;
+};
+
+std::string series_of(const std::string& name) {
+    if (name.rfind("diametral_", 0) == 0) return "diametral: contact type";
+    if (name.rfind("three_alpha", 0) == 0)
+        return name.find("_plate") != std::string::npos ? "three contacts, plate: alpha"
+                                                         : "three contacts, linear: alpha";
+    if (name.rfind("four90_", 0) == 0) return "4-90: contact type";
+    return "other cases";
+}
+
+// Plate cases by coordination number: 2, 3 (alpha = 60, 120 deg apart), 4, 8.
+int coordination_of(const std::string& name) {
+    if (name == "diametral_plate") return 2;
+    if (name == "three_alpha60_plate") return 3;
+    if (name == "four90_plate") return 4;
+    if (name == "eight_plate") return 8;
+    return 0;
+}
+
+double mean_of(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0 : s / v.size();
+}
+double sd_of(const std::vector<double>& v) {
+    if (v.size() < 2) return 0;
+    const double m = mean_of(v);
+    double s = 0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / (v.size() - 1));
+}
+
+std::string html_escape(const std::string& s) {
+    std::string o;
+    for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
+    return o;
+}
+
+void study_command(const StudyArgs& a) {
+    const auto t0 = std::chrono::steady_clock::now();
+    // Read every case first: a bad one stops the study before any work.
+    std::vector<std::string> files;
+    if (!fs::is_directory(a.dir)) {
+        std::fprintf(stderr, "fragkit study: %s is not a directory\n", a.dir.c_str());
+        set_exit_code(2);
+        return;
+    }
+    for (const auto& e : fs::directory_iterator(a.dir))
+        if (e.path().extension() == ".toml") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    std::vector<Job> jobs;
+    try {
+        for (const std::string& f : files) {
+            const CaseSpec c = read_case(f);
+            for (int s = 0; s < a.seeds; ++s) {
+                Job j{c, c.name, s, {}};
+                if (a.seeds > 1) {
+                    j.spec.name = c.name + "_seed" + std::to_string(c.packing.seed + s);
+                    j.spec.packing.seed = c.packing.seed + s;
+                }
+                jobs.push_back(std::move(j));
+            }
+        }
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit study: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    }
+    if (jobs.empty()) {
+        std::fprintf(stderr, "fragkit study: no .toml case files in %s\n", a.dir.c_str());
+        set_exit_code(2);
+        return;
+    }
+    const fs::path out(a.out);
+    fs::create_directories(out / "packings");
+    fs::create_directories(out / "cases");
+    const int cores = std::max(1u, std::thread::hardware_concurrency());
+    const int njobs = a.jobs > 0 ? a.jobs : std::min<int>(cores, jobs.size());
+    const int threads = std::max(1, cores / njobs);
+
+    // Packings: one per distinct set of packing parameters, built once (in parallel).
+    std::map<std::string, std::vector<int>> by_key;
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+        if (jobs[k].spec.packing_file.empty()) by_key[packing_key(jobs[k].spec)].push_back(k);
+    std::vector<std::string> keys;
+    for (const auto& [key, members] : by_key) keys.push_back(key);
+    std::mutex io;
+    parallel(static_cast<int>(keys.size()), njobs, threads, [&](int k) {
+        const fs::path file = out / "packings" / keys[k];
+        const CaseSpec& c = jobs[by_key[keys[k]].front()].spec;
+        if (!fs::exists(file)) {
+            const Packing p = make_packing(c.packing, c.material.contact);
+            write_ball_list(file.string() + ".tmp", BallList{p.centres, p.radii},
+                            "fragkit study packing for " + c.name);
+            fs::rename(file.string() + ".tmp", file);
+            std::lock_guard<std::mutex> lock(io);
+            std::fprintf(stderr, "fragkit study: packed %s (%d balls, %.1f s)\n",
+                         file.filename().c_str(), p.report.balls, p.report.seconds);
+        }
+    });
+    for (const auto& [key, members] : by_key)
+        for (int k : members) jobs[k].spec.packing_file = (out / "packings" / key).string();
+
+    // Runs: skip what is finished; report overall progress.
+    std::atomic<int> done{0}, skipped{0}, failed{0};
+    const int total = static_cast<int>(jobs.size());
+    parallel(total, njobs, threads, [&](int k) {
+        Job& j = jobs[k];
+        j.dir = out / "cases" / j.spec.name;
+        if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
+            ++skipped;
+            std::lock_guard<std::mutex> lock(io);
+            std::fprintf(stderr, "fragkit study: [%d/%d] %s already finished, skipped\n",
+                         ++done, total, j.spec.name.c_str());
+            return;
+        }
+        fs::create_directories(j.dir);
+        RunOptions opt;
+        opt.history_path = (j.dir / "run.h5").string();
+        try {
+            const RunSummary s = run_case(j.spec, opt);
+            std::ofstream(j.dir / "summary.json") << summary_json(s, opt.history_path).dump(2) << "\n";
+            std::lock_guard<std::mutex> lock(io);
+            std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm (%.0f s)\n",
+                         ++done, total, j.spec.name.c_str(), s.peak_load / 1e3,
+                         s.travel_at_peak * 1e3, s.wall_seconds);
+        } catch (const std::exception& e) {
+            ++failed;
+            std::lock_guard<std::mutex> lock(io);
+            std::fprintf(stderr, "fragkit study: [%d/%d] %s failed: %s\n", ++done, total,
+                         j.spec.name.c_str(), e.what());
+        }
+    });
+
+    // The grain strength for the criteria: the diametral plate case's own Brazilian stress.
+    double grain_strength = 0;
+    for (const Job& j : jobs)
+        if (j.base_name == "diametral_plate" && j.seed_index == 0) {
+            try {
+                const History h = read_history((j.dir / "run.h5").string());
+                const CriteriaReport r = evaluate_criteria(h);
+                grain_strength = r.grain_strength;
+            } catch (const std::exception&) {
+            }
+        }
+
+    // Analysis and pictures, serially (one EGL context).
+    std::vector<Row> rows;
+    for (const Job& j : jobs) {
+        Row r;
+        r.name = j.spec.name;
+        r.base = j.base_name;
+        r.seed = static_cast<int>(j.spec.packing.seed);
+        r.walls = static_cast<int>(j.spec.walls.size());
+        r.kind = to_string(j.spec.walls.front().kind);
+        try {
+            const History h = read_history((j.dir / "run.h5").string());
+            r.history = fs::relative(j.dir / "run.h5", out).string();
+            const int pr = h.peak_row();
+            r.peak = h.series[pr].force[h.top_wall];
+            r.travel = h.series[pr].travel[h.top_wall];
+            const Instant end = resolve_instant(h, "end");
+            const FragmentReport f = fragments(h, end, FragmentParams{0.05, false});
+            r.main_fragments = f.main_fragments;
+            r.mode = classify(h, end, f).label;
+            for (const BondBreakEvent& e : h.events) (e.mode == BondState::BrokenTensile ? r.tensile : r.shear)++;
+            CriteriaParams cp;
+            cp.grain_strength = grain_strength;
+            const CriteriaReport cr = evaluate_criteria(h, cp);
+            for (const CriterionRow& row : cr.rows) {
+                if (row.criterion.rfind("Tsoungui", 0) == 0) r.tsoungui = row.verdict;
+                if (row.criterion.rfind("Sukumaran", 0) == 0) r.sukumaran = row.verdict;
+            }
+            r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
+            r.curve = load_curve(h);
+            CrackImageOptions o;
+            o.width = o.height = 700;
+            for (const char* when : {"peak", "end"}) {
+                const Instant at = resolve_instant(h, when);
+                const fs::path png = j.dir / (std::string("crack_") + when + ".png");
+                if (!fs::exists(png))
+                    write_png(render_crack(h, at, fragments(h, at, FragmentParams{0.05, false}), o), png.string());
+                (std::string(when) == "peak" ? r.crack_peak : r.crack_end) = fs::relative(png, out).string();
+            }
+        } catch (const std::exception& e) {
+            r.mode = std::string("no result: ") + e.what();
+        }
+        rows.push_back(r);
+    }
+
+    // Charts per series (first seed), and the coordination-number series.
+    std::map<std::string, std::vector<const Row*>> series;
+    for (const Row& r : rows)
+        if (r.seed == static_cast<int>(jobs.front().spec.packing.seed) || a.seeds == 1)
+            series[series_of(r.base)].push_back(&r);
+    std::vector<const Row*> by_cn;
+    for (const Row& r : rows)
+        if (coordination_of(r.base) > 0 && (a.seeds == 1 || r.name == r.base + "_seed" + std::to_string(r.seed)))
+            by_cn.push_back(&r);
+    std::sort(by_cn.begin(), by_cn.end(), [](const Row* x, const Row* y) {
+        return coordination_of(x->base) < coordination_of(y->base);
+    });
+    if (!by_cn.empty()) series["coordination number, plate"] = by_cn;
+    std::map<std::string, std::string> chart_of;
+    for (const auto& [name, members] : series) {
+        std::vector<Curve> curves;
+        for (const Row* r : members)
+            if (!r->curve.travel_mm.empty()) curves.push_back(r->curve);
+        if (curves.empty()) continue;
+        std::string file = "chart_" + name + ".png";
+        for (char& ch : file) if (ch == ' ' || ch == ':' || ch == ',') ch = '_';
+        ChartOptions co;
+        co.title = name;
+        write_png(render_chart(curves, co), (out / file).string());
+        chart_of[name] = file;
+    }
+
+    // Weibull per case over the seeds: Jaeger's F/d^2 (criteria.md 5, 6.1).
+    json weibull = json::object();
+    std::map<std::string, std::vector<double>> peaks_of;
+    for (const Row& r : rows) if (r.peak > 0) peaks_of[r.base].push_back(r.peak);
+    std::map<std::string, std::string> weibull_chart;
+    if (a.seeds > 1) {
+        for (const auto& [base, peaks] : peaks_of) {
+            if (peaks.size() < 3) continue;
+            const double d = jobs.front().spec.packing.diameter;
+            std::vector<double> st;
+            for (double f : peaks) st.push_back(characteristic_stress(f, d));
+            const WeibullFit w = weibull_fit(st);
+            weibull[base] = {{"modulus", w.modulus}, {"sigma0_Pa", w.sigma0},
+                             {"characteristic_load_N", w.sigma0 * d * d}, {"estimator", w.estimator}};
+            Curve pts;
+            pts.name = base;
+            for (std::size_t k = 0; k < w.stress.size(); ++k) {
+                pts.travel_mm.push_back(std::log(w.stress[k]));
+                pts.load_kN.push_back(std::log(std::log(1.0 / w.survival[k])));
+            }
+            ChartOptions co;
+            co.title = "Weibull plot: " + base;
+            co.x_title = "ln(F/d^2 [Pa])";
+            co.y_title = "ln ln(1/Ps)";
+            co.lines = false;
+            co.mark_peaks = false;
+            const std::string file = "weibull_" + base + ".png";
+            write_png(render_chart({pts}, co), (out / file).string());
+            weibull_chart[base] = file;
+        }
+    }
+
+    // Tables: CSV and JSON beside the HTML.
+    json table = json::array();
+    std::ofstream csv(out / "results.csv");
+    csv << "case,series,walls,contact,seed,peak_load_kN,travel_at_peak_mm,main_fragments,crack_mode,"
+           "broken_tensile,broken_shear,tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
+    for (const Row& r : rows) {
+        csv << r.name << "," << series_of(r.base) << "," << r.walls << "," << r.kind << "," << r.seed
+            << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.main_fragments << ","
+            << r.mode << "," << r.tensile << "," << r.shear << "," << r.tsoungui_ratio << ","
+            << r.tsoungui << "," << r.sukumaran << "\n";
+        table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
+                         {"walls", r.walls}, {"contact", r.kind}, {"seed", r.seed},
+                         {"peak_load_N", r.peak}, {"travel_at_peak_m", r.travel},
+                         {"main_fragments", r.main_fragments}, {"crack_mode", r.mode},
+                         {"broken_tensile", r.tensile}, {"broken_shear", r.shear},
+                         {"tsoungui_sigma_t_over_sigma_c", r.tsoungui_ratio},
+                         {"tsoungui", r.tsoungui}, {"sukumaran", r.sukumaran},
+                         {"history", r.history}});
+    }
+
+    // The summary, written from the numbers.
+    std::vector<std::string> findings;
+    auto kn = [](double n) { char b[32]; std::snprintf(b, sizeof b, "%.2f kN", n / 1e3); return std::string(b); };
+    auto mean_peak = [&](const std::string& base) { return mean_of(peaks_of[base]); };
+    {
+        std::vector<std::pair<double, std::string>> v;
+        for (const char* k : {"plate", "cylinder", "linear"})
+            if (peaks_of.count(std::string("diametral_") + k)) v.push_back({mean_peak(std::string("diametral_") + k), k});
+        if (v.size() >= 2) {
+            std::sort(v.rbegin(), v.rend());
+            std::string s = "Under diametral loading the peak load was highest with " + v.front().second +
+                            " contacts (" + kn(v.front().first) + ") and lowest with " + v.back().second +
+                            " contacts (" + kn(v.back().first) + ")";
+            if (v.size() == 3) s += "; " + v[1].second + " contacts gave " + kn(v[1].first);
+            findings.push_back(s + ".");
+        }
+    }
+    for (const char* kind : {"plate", "linear"}) {
+        std::vector<std::pair<int, double>> v;
+        for (int al : {20, 30, 45, 60}) {
+            const std::string b = "three_alpha" + std::to_string(al) + "_" + kind;
+            if (peaks_of.count(b)) v.push_back({al, mean_peak(b)});
+        }
+        if (v.size() >= 2) {
+            bool up = true, down = true;
+            for (std::size_t k = 1; k < v.size(); ++k) {
+                up = up && v[k].second > v[k - 1].second;
+                down = down && v[k].second < v[k - 1].second;
+            }
+            std::string s = std::string("With three ") + kind + " contacts the peak load went";
+            for (const auto& [al, p] : v) s += " " + kn(p) + " (alpha " + std::to_string(al) + ")";
+            s += up ? ": it rises steadily with alpha." : down ? ": it falls steadily with alpha." : ": not monotonic in alpha.";
+            findings.push_back(s);
+        }
+    }
+    if (by_cn.size() >= 2) {
+        std::string s = "With plate contacts, by coordination number:";
+        bool up = true;
+        for (std::size_t k = 0; k < by_cn.size(); ++k) {
+            s += " C = " + std::to_string(coordination_of(by_cn[k]->base)) + ": " + kn(mean_peak(by_cn[k]->base)) + ";";
+            if (k && mean_peak(by_cn[k]->base) <= mean_peak(by_cn[k - 1]->base)) up = false;
+        }
+        s += up ? " the peak load rises with the coordination number." : " the peak load is not monotonic in the coordination number.";
+        findings.push_back(s);
+    }
+
+    // index.html: self-contained, images beside it.
+    std::ofstream html(out / "index.html");
+    html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>fragkit study</title><style>"
+            "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;margin:1em 0}"
+            "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+            "td:first-child{text-align:left}img{max-width:100%}.imgs img{width:32%}</style></head><body>\n";
+    html << "<h1>fragkit study: " << html_escape(a.dir) << "</h1>\n<p>" << total << " runs ("
+         << jobs.size() / a.seeds << " cases x " << a.seeds << " packing seed(s)); " << failed
+         << " failed; " << skipped << " reused from an earlier run of this study.</p>\n";
+    html << "<h2>Summary</h2><ul>";
+    for (const std::string& f : findings) html << "<li>" << html_escape(f) << "</li>";
+    html << "</ul>\n";
+    if (peaks_of.count("diametral_plate")) {
+        double tr = 0;
+        for (const Row& r : rows) if (r.base == "diametral_plate") tr = r.travel;
+        char b[512];
+        std::snprintf(b, sizeof b, "<h2>Brazilian calibration</h2><p>diametral_plate: peak %.2f kN at %.3f mm of travel per platen; laboratory target 8.4 kN at 1.1 mm (%+.1f%% and %+.1f%%).</p>\n",
+                      mean_peak("diametral_plate") / 1e3, tr * 1e3,
+                      100 * (mean_peak("diametral_plate") / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
+        html << b;
+    }
+    auto cell = [](double v, const char* fmt) { char b[32]; std::snprintf(b, sizeof b, fmt, v); return std::string(b); };
+    for (const auto& [name, members] : series) {
+        html << "<h2>" << html_escape(name) << "</h2>\n<table><tr><th>case</th><th>walls</th><th>contact</th>"
+                "<th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
+                "<th>broken tensile / shear</th><th>Tsoungui sigma_t/sigma_c</th><th>Tsoungui</th><th>Sukumaran (unverified)</th></tr>\n";
+        for (const Row* r : members) {
+            const auto& pk = peaks_of[r->base];
+            std::string peak = cell(r->peak / 1e3, "%.2f");
+            if (a.seeds > 1) peak = cell(mean_of(pk) / 1e3, "%.2f") + " &plusmn; " + cell(sd_of(pk) / 1e3, "%.2f");
+            html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
+                 << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
+                 << r->main_fragments << "</td><td>" << html_escape(r->mode) << "</td><td>" << r->tensile << " / "
+                 << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td><td>" << r->tsoungui
+                 << "</td><td>" << r->sukumaran << "</td></tr>\n";
+        }
+        html << "</table>\n";
+        if (chart_of.count(name)) html << "<img src=\"" << chart_of[name] << "\" alt=\"" << html_escape(name) << "\">\n";
+    }
+    if (!weibull.empty()) {
+        html << "<h2>Weibull statistics (Jaeger F/d^2, median ranks)</h2><table><tr><th>case</th><th>modulus m</th><th>sigma0 (MPa)</th><th>characteristic load (kN)</th></tr>";
+        for (auto it = weibull.begin(); it != weibull.end(); ++it)
+            html << "<tr><td>" << it.key() << "</td><td>" << cell((*it)["modulus"], "%.2f") << "</td><td>"
+                 << cell(double((*it)["sigma0_Pa"]) / 1e6, "%.3f") << "</td><td>"
+                 << cell(double((*it)["characteristic_load_N"]) / 1e3, "%.2f") << "</td></tr>";
+        html << "</table>\n";
+        for (const auto& [base, file] : weibull_chart) html << "<img src=\"" << file << "\" style=\"width:45%\">\n";
+    }
+    html << "<h2>Crack patterns (peak, end)</h2>\n";
+    for (const Row& r : rows)
+        if (!r.crack_end.empty())
+            html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode) << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
+                 << "\"> <img src=\"" << r.crack_end << "\"></div>\n";
+    html << "<p>Criteria: sigma_c = " << cell(grain_strength / 1e6, "%.3f")
+         << " MPa (the diametral plate case's 2P/(pi D T); 0 means the 8.4 kN laboratory target was used). Ben-Nun &amp; Einav: not evaluated, formula not yet verified.</p>\n";
+    html << "</body></html>\n";
+    const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},
+                         {"grain_strength_Pa", grain_strength}, {"runs", total}, {"failed", failed.load()},
+                         {"skipped", skipped.load()},
+                         {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+    std::ofstream(out / "results.json") << report.dump(2) << "\n";
+    if (a.json) std::printf("%s\n", report.dump(2).c_str());
+    else std::printf("study: %d runs (%d reused, %d failed); report %s\n", total, skipped.load(),
+                     failed.load(), (out / "index.html").c_str());
+    if (failed) set_exit_code(1);
+}
+
+}  // namespace
+
+void add_study(CLI::App& app) {
+    auto a = std::make_shared<StudyArgs>();
+    CLI::App* cmd = app.add_subcommand("study", "run every case in a directory and write a report");
+    cmd->add_option("dir", a->dir, "directory of case files (cases/study)")->required();
+    cmd->add_option("-o,--out", a->out, "report directory")->required();
+    cmd->add_option("--jobs", a->jobs, "cases run at once (default: cores, or cases if fewer)");
+    cmd->add_option("--seeds", a->seeds, "independent packings per case (Weibull statistics)")
+        ->check(CLI::Range(1, 1000))->capture_default_str();
+    cmd->add_flag("--json", a->json, "print the results as JSON");
+    cmd->callback([a] { study_command(*a); });
+}
+
+}  // namespace fragkit::cli

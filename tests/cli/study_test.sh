@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# fragkit study on a tiny set of small cases: the report's files and rows, the shared packing,
+# and resuming (a second run does no work).
+#   study_test.sh FRAGKIT_BINARY
+set -euo pipefail
+F=$1
+PY=/usr/bin/python3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+mkdir "$T/cases"
+cat > "$T/cases/base.toml.in" <<'TOML'
+[grain]
+diameter = 0.02
+height = 0.012
+ball_diameter = 0.003
+[run]
+max_travel = 0.0015
+settle_steps = 500
+TOML
+walls() { for a in "$@"; do printf '[[walls]]\nkind = "%s"\nangle_deg = %s\nspeed = 0.01\n' "$KIND" "$a"; done; }
+{ cat "$T/cases/base.toml.in"; KIND=plate walls 90 270; } > "$T/cases/diametral_plate.toml"
+{ cat "$T/cases/base.toml.in"; KIND=linear walls 90 270; } > "$T/cases/diametral_linear.toml"
+{ cat "$T/cases/base.toml.in"; KIND=plate walls 90 240 300; } > "$T/cases/three_alpha30_plate.toml"
+rm "$T/cases/base.toml.in"
+
+"$F" study "$T/cases" -o "$T/report" --json > "$T/first.json" 2> "$T/first.err"
+ls "$T/report/packings" | grep -c '^packing_.*\.txt$' | grep -qx 1   # one packing, shared by all three
+for f in index.html results.csv results.json; do [ -s "$T/report/$f" ]; done
+$PY - "$T/first.json" "$T/report" <<'PY'
+import json, os, sys
+j = json.load(open(sys.argv[1]))
+names = sorted(c["case"] for c in j["cases"])
+assert names == ["diametral_linear", "diametral_plate", "three_alpha30_plate"], names
+assert j["failed"] == 0 and j["skipped"] == 0
+for c in j["cases"]:
+    assert c["peak_load_N"] > 0 and c["crack_mode"], c
+    for f in ["run.h5", "summary.json", "crack_peak.png", "crack_end.png"]:
+        assert os.path.getsize(os.path.join(sys.argv[2], "cases", c["case"], f)) > 0, f
+rows = open(os.path.join(sys.argv[2], "results.csv")).read().strip().split("\n")
+assert len(rows) == 4, rows
+html = open(os.path.join(sys.argv[2], "index.html")).read()
+assert "Brazilian calibration" in html and "diametral: contact type" in html
+assert "http" not in html  # self-contained: no network resources
+assert any(f.startswith("chart_") for f in os.listdir(sys.argv[2]))
+assert any("Under diametral loading" in f for f in j["findings"]), j["findings"]
+PY
+echo "ok: first study run"
+
+before=$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")
+sleep 1
+"$F" study "$T/cases" -o "$T/report" --json > "$T/second.json" 2> "$T/second.err"
+$PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped']==3, j['skipped']"
+[ "$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")" = "$before" ]
+grep -q "already finished, skipped" "$T/second.err"
+echo "ok: the second run resumed and did no work"
+echo "study: 2 passed, 0 failed"
