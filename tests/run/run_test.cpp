@@ -171,3 +171,34 @@ TEST(Calibrate, RadiusMultiplierRecoversAKnownPeak) {
 
 }  // namespace
 }  // namespace fragkit
+
+namespace fragkit {
+namespace {
+
+TEST(Run, ASavedPackingRunsBitwiseLikePackingInPlace) {
+    // fragkit pack / study write the raw packing; a case naming it must give the same history.
+    CaseSpec c = parse_case(test::small_case_text(0.05), "saved.toml");
+    const Packing raw = make_packing(c.packing, c.material.contact);
+    const std::string file = test::temp_path("saved_packing.txt");
+    write_ball_list(file, BallList{raw.centres, raw.radii}, "test");
+    const BallList back = read_ball_list(file);
+    ASSERT_EQ(back.centres.size(), raw.centres.size());
+    for (std::size_t k = 0; k < raw.centres.size(); ++k) {
+        ASSERT_EQ(back.centres[k], raw.centres[k]);  // %.17g round-trips to the last bit
+        ASSERT_EQ(back.radii[k], raw.radii[k]);
+    }
+    RunOptions opt;
+    opt.history_path = test::temp_path("in_place.h5");
+    run_case(c, opt);
+    c.packing_file = file;
+    opt.history_path = test::temp_path("from_file.h5");
+    run_case(c, opt);
+    const History a = read_history(test::temp_path("in_place.h5"));
+    const History b = read_history(test::temp_path("from_file.h5"));
+    EXPECT_EQ(a.x0, b.x0);
+    EXPECT_EQ(a.snapshot("end")->x, b.snapshot("end")->x);
+    EXPECT_EQ(a.events.size(), b.events.size());
+}
+
+}  // namespace
+}  // namespace fragkit
