@@ -70,7 +70,7 @@ void parallel(int n, int jobs, int threads, const std::function<void(int)>& work
 
 struct Row {
     std::string name, base, kind;
-    int walls = 0, seed = 0;
+    int walls = 0, seed = 0, seed_index = 0;
     double peak = 0, travel = 0;
     int main_fragments = 0, tensile = 0, shear = 0;
     std::string mode, tsoungui, sukumaran;
@@ -231,6 +231,7 @@ void study_command(const StudyArgs& a) {
         r.name = j.spec.name;
         r.base = j.base_name;
         r.seed = static_cast<int>(j.spec.packing.seed);
+        r.seed_index = j.seed_index;
         r.walls = static_cast<int>(j.spec.walls.size());
         r.kind = to_string(j.spec.walls.front().kind);
         try {
@@ -270,12 +271,12 @@ void study_command(const StudyArgs& a) {
 
     // Charts per series (first seed), and the coordination-number series.
     std::map<std::string, std::vector<const Row*>> series;
+    // With several seeds, tables and charts show each case once (first seed, mean +/- sd).
     for (const Row& r : rows)
-        if (r.seed == static_cast<int>(jobs.front().spec.packing.seed) || a.seeds == 1)
-            series[series_of(r.base)].push_back(&r);
+        if (r.seed_index == 0) series[series_of(r.base)].push_back(&r);
     std::vector<const Row*> by_cn;
     for (const Row& r : rows)
-        if (coordination_of(r.base) > 0 && (a.seeds == 1 || r.name == r.base + "_seed" + std::to_string(r.seed)))
+        if (coordination_of(r.base) > 0 && r.seed_index == 0)
             by_cn.push_back(&r);
     std::sort(by_cn.begin(), by_cn.end(), [](const Row* x, const Row* y) {
         return coordination_of(x->base) < coordination_of(y->base);

@@ -53,4 +53,17 @@ $PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped'
 [ "$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")" = "$before" ]
 grep -q "already finished, skipped" "$T/second.err"
 echo "ok: the second run resumed and did no work"
-echo "study: 2 passed, 0 failed"
+# Several packings per case: mean and spread, and a Weibull fit of the peaks.
+mkdir "$T/one" && cp "$T/cases/diametral_plate.toml" "$T/one/"
+"$F" study "$T/one" -o "$T/seeds" --seeds 3 --json > "$T/seeds.json" 2> /dev/null
+$PY - "$T/seeds.json" "$T/seeds" <<'PY'
+import json, os, sys
+j = json.load(open(sys.argv[1]))
+assert len(j["cases"]) == 3 and len({c["seed"] for c in j["cases"]}) == 3
+w = j["weibull"]["diametral_plate"]
+assert w["modulus"] > 0 and w["sigma0_Pa"] > 0, w
+assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png")) > 0
+assert "&plusmn;" in open(os.path.join(sys.argv[2], "index.html")).read()
+PY
+echo "ok: three seeds give a Weibull fit"
+echo "study: 3 passed, 0 failed"
