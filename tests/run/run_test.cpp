@@ -202,3 +202,25 @@ TEST(Run, ASavedPackingRunsBitwiseLikePackingInPlace) {
 
 }  // namespace
 }  // namespace fragkit
+
+namespace fragkit {
+namespace {
+
+TEST(Run, RotationKeyTurnsThePackingAboutTheAxis) {
+    CaseSpec c = parse_case(test::small_case_text(), "rot.toml");
+    const Packing p0 = grain_packing(c);
+    c.rotation_deg = 90;
+    const Packing p90 = grain_packing(c);
+    ASSERT_EQ(p0.centres.size(), p90.centres.size());
+    for (std::size_t k = 0; k < p0.centres.size(); ++k) {
+        const Vec3& a = p0.centres[k];
+        const Vec3& b = p90.centres[k];
+        // +90 deg about z: (x, y, z) -> (-y, x, z), centred on the axis in both.
+        EXPECT_NEAR(b.x(), -a.y(), 1e-15);
+        EXPECT_NEAR(b.y(), a.x(), 1e-15);
+        EXPECT_EQ(b.z(), a.z());
+    }
+}
+
+}  // namespace
+}  // namespace fragkit
