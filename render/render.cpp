@@ -384,6 +384,9 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
     chart->SetTitle(o.title);
     chart->GetTitleProperties()->SetFontSize(std::max(14, o.height / 30));
     chart->SetShowLegend(true);
+    // Top left: load curves rise to the right, so their peaks sit at the top right.
+    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::LEFT);
+    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
     double xmax = 0, ymax = 0;
     for (const Curve& c : curves) {
         for (double v : c.travel_mm) xmax = std::max(xmax, v);

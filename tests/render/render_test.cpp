@@ -104,12 +104,12 @@ TEST_F(Headless, ChartPeakMarkerLandsOnThePeakColumn) {
     const Image img = render_chart({c}, ChartOptions{}, &g);
     write_png(img, (std::filesystem::temp_directory_path() / "fragkit_planted_chart.png").string());
     ASSERT_GT(g.px_max, g.px_min);
-    // The marker is the only magenta in the chart, apart from its legend swatch (top right).
+    // The marker is the only magenta in the chart, apart from its legend swatch (top left).
     double sum = 0;
     int count = 0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x)
-            if (!(x > 0.85 * img.width && y < 0.12 * img.height) &&
+            if (!(x < 0.3 * img.width && y < 0.15 * img.height) &&
                 near(img.at(x, y), {255, 0, 255}, 60)) {
                 sum += x;
                 ++count;
