@@ -138,6 +138,7 @@ private:
     Eigen::Matrix3Xd x_at_rebuild_;
     std::vector<Vec3> wall_disp_at_rebuild_;
     double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated in integrate)
+    bool finite_ = true;           ///< the last step's forces and positions were all finite
     std::vector<PairLoad> bond_load_, contact_load_;
     Incidence bond_inc_, contact_inc_;
     std::vector<int> broken_now_;

@@ -63,7 +63,7 @@ std::uint32_t Simulation::step_once() {
 
     ++step;
     time += dt_;
-    if (!(balls.f.allFinite() && balls.x.allFinite())) status |= kStepNonFinite;
+    if (!finite_) status |= kStepNonFinite;
     return status;
 }
 
@@ -263,8 +263,11 @@ void Simulation::integrate() {
         return force - alpha * std::abs(force) * s;
     };
     double max_move2 = max_ball_move2_;
-#pragma omp parallel for schedule(static) reduction(max : max_move2) if (n > kParallelMin)
+    bool finite = true;  // NaN or infinity anywhere in a ball's force or position
+#pragma omp parallel for schedule(static) reduction(max : max_move2) reduction(&& : finite) \
+    if (n > kParallelMin)
     for (int b = 0; b < n; ++b) {
+        finite = finite && std::isfinite(balls.f.col(b).sum() + balls.t.col(b).sum());
         if (!balls.fixed[b]) {
             const double im = balls.inv_mass[b], ii = balls.inv_inertia[b];
             for (int d = 0; d < 3; ++d) {
@@ -273,9 +276,12 @@ void Simulation::integrate() {
             }
         }
         balls.x.col(b) += balls.v.col(b) * dt;
-        max_move2 = std::max(max_move2, (balls.x.col(b) - x_at_rebuild_.col(b)).squaredNorm());
+        const double move2 = (balls.x.col(b) - x_at_rebuild_.col(b)).squaredNorm();
+        finite = finite && std::isfinite(move2);
+        max_move2 = std::max(max_move2, move2);
     }
     max_ball_move2_ = max_move2;
+    finite_ = finite;
     for (Wall& w : walls) w.displacement += w.def.velocity * dt;
 }
 

@@ -264,7 +264,8 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
                     p.fraction_done, 0.5 + 0.5 * (peak - load) / ((1 - c.run.stop_load_fraction) * peak));
             opt.on_progress(p);
         }
-        hist.events.assign(sim.events.begin(), sim.events.end());
+        hist.events.insert(hist.events.end(), sim.events.begin() + hist.events.size(),
+                           sim.events.end());  // only the new ones
         if (done) break;
         if (since(last_flush) >= opt.flush_every_seconds) {
             if (have_peak) {
