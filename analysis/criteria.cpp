@@ -206,7 +206,7 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
         const WallRecord& rec = h.walls[top];
         const double d_over_d = rec.kind == "plate" ? std::numeric_limits<double>::infinity()
                                                     : rec.radius / r.diameter;
-        const double f_w = p.weibull_modulus > 0 ? 1.0 : 1.0;  // size d = d0: f_w = 1
+        const double f_w = 1.0;  // the grain is its own reference size (d = d0)
         // sigma_c here is F_c / (d T) from a diametral wall test (4.3): F_c = sigma_c pi R T.
         const double sigma_char = sc * prt / (r.diameter * r.length);
         const SukumaranResult s = sukumaran(r.diameter, sigma_char, d_over_d, r.coordination, f_w,

@@ -95,7 +95,6 @@ struct CriteriaParams {
     double grain_strength = 0;
     double agree_within = 0.25;  ///< a predicted load within this fraction of the peak agrees
     int sukumaran_sign = +1;
-    double weibull_modulus = 0;  ///< for Sukumaran's f_w; 0 = f_w = 1
 };
 
 CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p = {});

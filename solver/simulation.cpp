@@ -129,14 +129,13 @@ void Simulation::rebuild_neighbours() {
 }
 
 void Simulation::update_timestep() {
-    critical_dt_ = estimate_critical_dt(balls, bonds, contacts, wall_contacts, walls, material);
+    critical_dt_ = estimate_critical_dt(balls, bonds, contacts, wall_contacts, material);
     dt_ = params.dt > 0 ? params.dt : params.safety_factor * critical_dt_;
 }
 
 double estimate_critical_dt(const Particles& balls, const Bonds& bonds,
                             const ContactPairs& contacts, const WallContacts& wall_contacts,
-                            const std::vector<Wall>& walls, const Material& material) {
-    (void)walls;
+                            const Material& material) {
     const int n = balls.size();
     // physics.md, "Time step": k_tran sums max(kn, ks) of the linear part and
     // max(kn_b A, ks_b A) of the bond over a ball's contacts; k_rot sums, per contact, the

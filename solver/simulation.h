@@ -149,6 +149,6 @@ private:
 /// min over balls of sqrt(m / k_tran) and sqrt(I / k_rot).
 double estimate_critical_dt(const Particles& balls, const Bonds& bonds,
                             const ContactPairs& contacts, const WallContacts& wall_contacts,
-                            const std::vector<Wall>& walls, const Material& material);
+                            const Material& material);
 
 }  // namespace fragkit

@@ -108,6 +108,18 @@ struct ProgressDisplay {
     }
 };
 
+// Read a case file; on a mistake print it (FILE:LINE:COLUMN ...) and set exit code 2.
+bool load_case(const char* cmd, const std::string& path, CaseSpec& out) {
+    try {
+        out = read_case(path);
+        return true;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit %s: %s\n", cmd, e.what());
+        set_exit_code(2);
+        return false;
+    }
+}
+
 struct RunArgs {
     std::string case_path, out_dir;
     bool json = false;
@@ -116,13 +128,7 @@ struct RunArgs {
 
 void run_command(const RunArgs& a) {
     CaseSpec c;
-    try {
-        c = read_case(a.case_path);
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "fragkit run: %s\n", e.what());
-        set_exit_code(2);
-        return;
-    }
+    if (!load_case("run", a.case_path, c)) return;
     if (a.threads > 0) omp_set_num_threads(a.threads);
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -179,13 +185,7 @@ struct PackArgs {
 
 void pack_command(const PackArgs& a) {
     CaseSpec c;
-    try {
-        c = read_case(a.case_path);
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "fragkit pack: %s\n", e.what());
-        set_exit_code(2);
-        return;
-    }
+    if (!load_case("pack", a.case_path, c)) return;
     const bool tty = isatty(fileno(stderr));
     Packing p;
     try {
@@ -226,13 +226,7 @@ struct CalibrateArgs {
 
 void calibrate_command(const CalibrateArgs& a) {
     CaseSpec c;
-    try {
-        c = read_case(a.case_path);
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "fragkit calibrate: %s\n", e.what());
-        set_exit_code(2);
-        return;
-    }
+    if (!load_case("calibrate", a.case_path, c)) return;
     if (a.threads > 0) omp_set_num_threads(a.threads);
     const std::string work = a.work_dir.empty() ? a.out + ".runs" : a.work_dir;
     std::fprintf(stderr, "fragkit calibrate: mode %s, target %.4g kN at %.4g mm; runs in %s\n",

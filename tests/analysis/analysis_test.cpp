@@ -104,10 +104,9 @@ TEST(Crack, EachPlantedPatternIsNamedRightWithFivePercentNoise) {
         std::function<bool(const Vec3&, const Vec3&)> cut;
     };
     const double R = test::kGrainR;
-    auto radial_cut = [R](std::vector<double> angles) {
+    auto radial_cut = [](std::vector<double> angles) {
         std::vector<std::pair<Vec3, Vec3>> t;
-        for (double a : angles) t.push_back({rim(a) * 1.05, rim(a) * (0.3)});  // stops short of the centre
-        (void)R;
+        for (double a : angles) t.push_back({rim(a) * 1.05, rim(a) * 0.3});  // stops short of the centre
         return along(t);
     };
     const std::vector<Case> cases = {
