@@ -83,7 +83,9 @@ CrackReport classify(const History& h, const Instant& at, const FragmentReport& 
     for (const BondBreakEvent& e : h.events) {
         if (at.intact[e.bond] || seen[e.bond]) continue;
         seen[e.bond] = 1;
-        (e.mode == BondState::BrokenTensile ? r.broken_tensile : r.broken_shear)++;
+        if (e.mode == BondState::BrokenTensile) ++r.broken_tensile;
+        else if (e.mode == BondState::BrokenShear) ++r.broken_shear;
+        else ++r.broken_unspecified;
         double a = std::atan2(e.normal.y(), e.normal.x()) * 180 / kPi;
         a = std::fmod(a + 360.0, 180.0);
         r.orientation_histogram[std::min(11, static_cast<int>(a / 15.0))]++;

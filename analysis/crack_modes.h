@@ -48,6 +48,7 @@ struct CrackReport {
     std::vector<SegmentCoverage> traces;  ///< the segments that are cracks
     double ring_share = 0;   ///< broken bonds in the surface ring / all broken bonds
     int broken = 0, broken_tensile = 0, broken_shear = 0;
+    int broken_unspecified = 0;  ///< imported breaks with no mode (LAMMPS BPM)
     std::vector<int> orientation_histogram;  ///< broken-bond normals, 12 bins of 15 deg over [0, 180)
     int main_fragments = 0;
     double largest_fraction = 0;

@@ -93,6 +93,10 @@ double hiramatsu_oka(double force, double d) { return 2.8 * force / (kPi * d * d
 
 CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     CriteriaReport r;
+    if (!h.from_run())
+        throw HistoryError(h.path + ": this history is a " + h.source +
+                           ": it has no wall forces, and the criteria need the contact forces at "
+                           "the peak (docs/interop.md)");
     const Snapshot* peak = h.snapshot("peak");
     if (!peak) throw HistoryError(h.path + ": no peak snapshot: the criteria need the contact "
                                            "forces at the peak (was the run killed?)");

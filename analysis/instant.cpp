@@ -24,7 +24,9 @@ Instant resolve_instant(const History& h, const std::string& spec) {
     if (spec == "peak" || spec == "end" || spec == "start") {
         if (const Snapshot* s = h.snapshot(spec)) return from_snapshot(*s);
         if (spec == "end") return from_snapshot(h.snapshots.back());
-        fail("the history has no " + spec + " snapshot (was the run killed?)");
+        fail("the history has no " + spec + " snapshot (" +
+             (h.from_run() ? std::string("was the run killed?)")
+                           : "it is a " + h.source + ", which has start and end only)"));
     }
     if (spec.rfind("snapshot", 0) == 0) {
         char* end = nullptr;

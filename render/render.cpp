@@ -215,7 +215,7 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     vtkNew<vtkUnsignedCharArray> crack_rgb;
     crack_rgb->SetName("colors");
     crack_rgb->SetNumberOfComponents(3);
-    int tensile = 0, shear = 0;
+    int tensile = 0, shear = 0, unspecified = 0;
     for (int b = 0; b < h.bonds(); ++b) {
         if (at.intact[b]) continue;
         const int i = h.bond_i[b], j = h.bond_j[b];
@@ -227,9 +227,11 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
         crack_pts->InsertNextPoint(p.x(), p.y(), p.z());
         crack_normal->InsertNextTuple3(d.x(), d.y(), d.z());
         crack_scale->InsertNextValue(1.2 * std::min(h.radius[i], h.radius[j]));
-        const bool is_shear = mode[b] == BondState::BrokenShear;
-        (is_shear ? shear : tensile)++;
-        const auto& col = is_shear ? palette::kShear : palette::kTensile;
+        const BondState m = mode[b];
+        (m == BondState::BrokenShear ? shear : m == BondState::BrokenUnspecified ? unspecified : tensile)++;
+        const auto& col = m == BondState::BrokenShear         ? palette::kShear
+                          : m == BondState::BrokenUnspecified ? palette::kUnspecified
+                                                              : palette::kTensile;
         crack_rgb->InsertNextTypedTuple(std::array<unsigned char, 3>{
             static_cast<unsigned char>(col[0]), static_cast<unsigned char>(col[1]),
             static_cast<unsigned char>(col[2])}.data());
@@ -328,8 +330,12 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     char buf[256];
     std::string title = o.title;
     if (title.empty()) {
-        std::snprintf(buf, sizeof buf, "%s  |  %s (t = %.4g s)  |  load %.3f kN  |  travel %.3f mm",
-                      h.case_name.c_str(), at.label.c_str(), at.time, at.load / 1e3, at.travel * 1e3);
+        if (h.from_run())
+            std::snprintf(buf, sizeof buf, "%s  |  %s (t = %.4g s)  |  load %.3f kN  |  travel %.3f mm",
+                          h.case_name.c_str(), at.label.c_str(), at.time, at.load / 1e3, at.travel * 1e3);
+        else  // an import has no wall forces to quote
+            std::snprintf(buf, sizeof buf, "%s  |  %s (t = %.4g s)  |  %s", h.case_name.c_str(),
+                          at.label.c_str(), at.time, h.source.c_str());
         title = buf;
     }
     top->AddViewProp(text(title, fs / 2, o.height - fs - fs / 2, fs));
@@ -340,8 +346,13 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
                                  true, col));
         top->AddViewProp(text(label, lx + fs + fs / 2, y, fs * 4 / 5));
     };
-    swatch(ly + 2 * (fs + fs / 3), palette::kTensile, "tensile break (" + std::to_string(tensile) + ")");
-    swatch(ly + (fs + fs / 3), palette::kShear, "shear break (" + std::to_string(shear) + ")");
+    if (unspecified > 0 && tensile + shear == 0) {  // an import that records no modes
+        swatch(ly + (fs + fs / 3), palette::kUnspecified,
+               "break, mode not recorded (" + std::to_string(unspecified) + ")");
+    } else {
+        swatch(ly + 2 * (fs + fs / 3), palette::kTensile, "tensile break (" + std::to_string(tensile) + ")");
+        swatch(ly + (fs + fs / 3), palette::kShear, "shear break (" + std::to_string(shear) + ")");
+    }
     std::snprintf(buf, sizeof buf, "main fragments (>= %.0f%% of the mass): %d; grey: debris",
                   100 * frags.main_fraction, frags.main_fragments);
     swatch(ly, palette::kFragments[0], o.color == "damage" ? "balls: share of bonds broken" : buf);
@@ -365,6 +376,10 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
 }
 
 Curve load_curve(const History& h) {
+    if (h.series.empty() || h.walls.empty())
+        throw HistoryError(h.path + ": no load-displacement series to plot" +
+                           (h.from_run() ? std::string(" (the run stopped before its first sample)")
+                                         : " (it is a " + h.source + ": no wall forces, docs/interop.md)"));
     Curve c;
     c.name = h.case_name;
     for (const SeriesRow& r : h.series) {

@@ -25,6 +25,7 @@ void write_png(const Image& image, const std::string& path);
 namespace palette {
 inline constexpr std::array<int, 3> kTensile{220, 20, 30};
 inline constexpr std::array<int, 3> kShear{20, 70, 230};
+inline constexpr std::array<int, 3> kUnspecified{235, 140, 0};  ///< imported, no mode
 inline constexpr std::array<int, 3> kDebris{175, 175, 175};
 inline constexpr std::array<int, 3> kWall{90, 90, 90};
 /// Main fragments, in order of mass; chosen far from the two bond colours.

@@ -16,3 +16,4 @@ target_link_libraries(fragkit_solver
 add_subdirectory(case)
 add_subdirectory(history)
 add_subdirectory(run)
+add_subdirectory(interop)

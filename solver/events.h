@@ -11,7 +11,7 @@ struct BondBreakEvent {
     int bond;         ///< bond index (stable for the whole run)
     int ball_i;       ///< the pair
     int ball_j;
-    BondState mode;   ///< BrokenTensile or BrokenShear
+    BondState mode;   ///< BrokenTensile or BrokenShear (BrokenUnspecified: imported, no mode)
     Vec3 point;       ///< contact point [m]
     Vec3 normal;      ///< unit normal from ball_i to ball_j
     double sigma;     ///< peak normal stress at failure, tension positive [Pa]

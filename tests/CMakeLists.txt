@@ -9,11 +9,12 @@ add_executable(fragkit_tests
   run/case_test.cpp
   run/history_test.cpp
   run/run_test.cpp
+  run/interop_test.cpp
   analysis/analysis_test.cpp
   render/render_test.cpp
 )
 find_package(HDF5 REQUIRED COMPONENTS C)
-target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::analysis fragkit::render hdf5::hdf5 GTest::gtest_main
+target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::interop fragkit::analysis fragkit::render hdf5::hdf5 GTest::gtest_main
                       fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Export the glewInit shim for VTK (render/egl_context.cpp).

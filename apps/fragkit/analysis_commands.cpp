@@ -123,6 +123,7 @@ json crack_json(const CrackReport& c) {
             {"broken_bonds", c.broken},
             {"broken_tensile", c.broken_tensile},
             {"broken_shear", c.broken_shear},
+            {"broken_unspecified", c.broken_unspecified},
             {"orientation_histogram_15deg", c.orientation_histogram},
             {"main_fragments", c.main_fragments},
             {"largest_mass_fraction", c.largest_fraction}};
@@ -145,9 +146,9 @@ void classify_command(const Args& a) {
                     c.contact_angles_deg[s.to], s.coverage);
     for (const auto& s : c.radii)
         std::printf("  radius from %g deg: coverage %.2f\n", c.contact_angles_deg[s.from], s.coverage);
-    std::printf("  broken %d (tensile %d, shear %d), ring share %.2f, main fragments %d, largest "
-                "%.1f%%\n",
-                c.broken, c.broken_tensile, c.broken_shear, c.ring_share, c.main_fragments,
+    std::printf("  broken %d (tensile %d, shear %d, mode not recorded %d), ring share %.2f, main "
+                "fragments %d, largest %.1f%%\n",
+                c.broken, c.broken_tensile, c.broken_shear, c.broken_unspecified, c.ring_share, c.main_fragments,
                 100 * c.largest_fraction);
 }
 

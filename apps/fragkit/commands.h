@@ -15,6 +15,7 @@ void add_calibrate(CLI::App& app);
 void add_analysis(CLI::App& app);
 void add_render(CLI::App& app);
 void add_study(CLI::App& app);
+void add_import(CLI::App& app);
 
 /// The JSON summary of a run (fragkit run --json, summary.json).
 nlohmann::json summary_json(const RunSummary& s, const std::string& history);

@@ -1,4 +1,4 @@
-// fragkit: one command, with a subcommand per job (docs/cli.md).
+// fragkit: one command, with a subcommand per job (README.md, "Commands").
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     fragkit::cli::add_analysis(app);
     fragkit::cli::add_render(app);
     fragkit::cli::add_study(app);
+    fragkit::cli::add_import(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

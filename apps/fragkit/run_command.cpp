@@ -1,5 +1,6 @@
 // fragkit run CASE.toml -o OUT/ [--json] [--threads N]
 // fragkit pack CASE.toml -o PACKING.txt [--json]
+// fragkit pack --import LIST [--axis y] [--gap G] [-o PACKING.txt] [--export-axis y] [--json]
 #include <omp.h>
 #include <unistd.h>
 
@@ -11,6 +12,8 @@
 
 #include "commands.h"
 #include "solver/run/calibrate.h"
+#include "solver/bonds.h"
+#include "solver/neighbors.h"
 #include "solver/run/run.h"
 
 namespace fragkit::cli {
@@ -179,11 +182,75 @@ void run_command(const RunArgs& a) {
 }
 
 struct PackArgs {
-    std::string case_path, out;
+    std::string case_path, out, import, axis = "z", export_axis = "z";
+    double gap = 2e-6;
     bool json = false;
 };
 
+// An imported ball list: bonds by fragkit's gap rule, as a run would install them, and the
+// list written back in fragkit's text format.
+void pack_import(const PackArgs& a) {
+    try {
+        const BallList list = read_ball_list(a.import, parse_axis(a.axis));
+        const Particles balls = Particles::make(list.centres, list.radii, 2400.0);
+        const Bonds bonds = install_bonds(balls, a.gap);
+        std::vector<std::pair<int, int>> touching;
+        find_pairs(balls, 0.0, touching);
+        double overlap = 0;
+        for (const auto& [i, j] : touching)
+            overlap += balls.radius[i] + balls.radius[j] - (balls.x.col(j) - balls.x.col(i)).norm();
+        const Eigen::Vector3d lo = balls.x.rowwise().minCoeff(), hi = balls.x.rowwise().maxCoeff();
+        const int n = balls.size();
+        nlohmann::json j = {{"file", a.import},
+                            {"axis", a.axis},
+                            {"balls", n},
+                            {"bonds", bonds.size()},
+                            {"installation_gap_m", a.gap},
+                            {"bond_coordination", 2.0 * bonds.size() / n},
+                            {"contact_coordination", 2.0 * touching.size() / n},
+                            {"mean_overlap_m", touching.empty() ? 0.0 : overlap / touching.size()},
+                            {"min_radius_m", balls.radius.minCoeff()},
+                            {"max_radius_m", balls.radius.maxCoeff()},
+                            {"centre_extent_m", {hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()}}};
+        char header[512];
+        std::snprintf(header, sizeof header,
+                      "fragkit %s export of %s (source grain axis %s)\nballs %d, bonds %d at gap %.3g m",
+                      kFragkitVersion, a.import.c_str(), a.axis.c_str(), n, bonds.size(), a.gap);
+        if (!a.out.empty()) {
+            write_ball_list(a.out, list, header, parse_axis(a.export_axis));
+            j["exported"] = a.out;
+            j["export_axis"] = a.export_axis;
+        }
+        if (a.json) {
+            std::printf("%s\n", j.dump(2).c_str());
+        } else {
+            std::printf("%s: %d balls, %d bonds at gap %.3g m (bond coordination %.3f), contact "
+                        "coordination %.3f, mean overlap %.3e m\n",
+                        a.import.c_str(), n, bonds.size(), a.gap, 2.0 * bonds.size() / n,
+                        2.0 * touching.size() / n, j["mean_overlap_m"].get<double>());
+            if (!a.out.empty()) std::printf("wrote %s\n", a.out.c_str());
+        }
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "fragkit pack: %s\n", e.what());
+        set_exit_code(2);
+    }
+}
+
 void pack_command(const PackArgs& a) {
+    if (!a.import.empty()) {
+        if (!a.case_path.empty()) {
+            std::fprintf(stderr, "fragkit pack: give a case file or --import, not both\n");
+            set_exit_code(2);
+            return;
+        }
+        pack_import(a);
+        return;
+    }
+    if (a.case_path.empty() || a.out.empty()) {
+        std::fprintf(stderr, "fragkit pack: give a case file and -o PACKING.txt, or --import LIST\n");
+        set_exit_code(2);
+        return;
+    }
     CaseSpec c;
     if (!load_case("pack", a.case_path, c)) return;
     const bool tty = isatty(fileno(stderr));
@@ -206,7 +273,7 @@ void pack_command(const PackArgs& a) {
                       kFragkitVersion, c.name.c_str(),
                       static_cast<unsigned long long>(c.packing.seed), r.balls, r.porosity,
                       r.contact_coordination, r.mean_overlap, r.radius_scale);
-        write_ball_list(a.out, list, header);
+        write_ball_list(a.out, list, header, parse_axis(a.export_axis));
         nlohmann::json j = packing_json(r);
         j["file"] = a.out;
         if (a.json) std::printf("%s\n", j.dump(2).c_str());
@@ -300,11 +367,23 @@ void add_run(CLI::App& app) {
 
 void add_pack(CLI::App& app) {
     auto args = std::make_shared<PackArgs>();
-    CLI::App* cmd = app.add_subcommand("pack", "build a case's packing and write it as a ball list");
+    CLI::App* cmd = app.add_subcommand(
+        "pack", "build a case's packing, or import a ball list, and write it as a ball list");
     cmd->add_option("case", args->case_path, "case file (TOML); its [grain] table is used")
-        ->required()
         ->check(CLI::ExistingFile);
-    cmd->add_option("-o,--out", args->out, "ball list to write (x y z r per line)")->required();
+    cmd->add_option("-o,--out,--export", args->out,
+                    "ball list to write (x y z r per line, 17 digits: reads back bit for bit)");
+    cmd->add_option("--import", args->import,
+                    "read this ball list instead (x y z r or id x y z r lines, or a LAMMPS data "
+                    "file) and report the bonds fragkit's gap rule installs on it")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--axis", args->axis, "the imported list's grain axis (fragkit's is z)")
+        ->check(CLI::IsMember({"x", "y", "z"}))
+        ->capture_default_str();
+    cmd->add_option("--gap", args->gap, "bond installation gap for --import [m]")->capture_default_str();
+    cmd->add_option("--export-axis", args->export_axis, "grain axis of the written list")
+        ->check(CLI::IsMember({"x", "y", "z"}))
+        ->capture_default_str();
     cmd->add_flag("--json", args->json, "print the packing report as JSON");
     cmd->callback([args] { pack_command(*args); });
 }

@@ -17,12 +17,13 @@ std::string where(const std::string& path, const toml::source_region& r) {
 }
 
 // Overlay `over` onto `into`: tables merge key by key, anything else (walls included)
-// replaces what the base had.
-void overlay(toml::table& into, const toml::table& over) {
-    for (const auto& [k, v] : over) {
+// replaces what the base had. Nodes are moved, not copied: toml++ drops a node's source
+// location when it is copied, and error messages need the file, line and column.
+void overlay(toml::table& into, toml::table& over) {
+    for (auto&& [k, v] : over) {
         toml::node* mine = into.get(k.str());
         if (mine && mine->is_table() && v.is_table()) overlay(*mine->as_table(), *v.as_table());
-        else into.insert_or_assign(k, v);
+        else into.insert_or_assign(k, std::move(v));
     }
 }
 
@@ -211,8 +212,7 @@ void read_grain(Keys& k, CaseSpec& c) {
         if (file.is_relative())
             c.packing_file = (fs::path(owner).parent_path() / file).lexically_normal().string();
     }
-    c.packing_axes = k.text("packing_axis", "z", {"z", "y"}) == "y" ? AxisMap::YToZ
-                                                                     : AxisMap::Identity;
+    c.packing_axes = parse_axis(k.text("packing_axis", "z", {"z", "y", "x"}));
     c.rotation_deg = k.number("rotation_deg", 0.0, -360, 360, false, " [deg]");
     k.finish();
 }

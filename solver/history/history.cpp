@@ -121,6 +121,7 @@ void write_file(const History& h, const std::string& path) {
     w.attr_int(file, "seed", static_cast<long long>(h.seed));
     w.attr_int(file, "top_wall", h.top_wall);
     w.attr_str(file, "case_text", h.case_text);
+    w.attr_str(file, "source", h.source);
     {
         Handle g(w.group(file, "material"), H5Gclose);
         write_material(w, g, h);
@@ -385,6 +386,8 @@ History read_history(const std::string& path) {
     h.fragkit_version = r.attr_str(file, "fragkit_version");
     h.case_name = r.attr_str(file, "case_name");
     h.case_text = r.attr_str(file, "case_text");
+    // Added within format 1; files written before it are all fragkit runs.
+    if (r.has_attr(file, "source")) h.source = r.attr_str(file, "source");
     h.seed = static_cast<std::uint64_t>(r.attr_int(file, "seed"));
     h.top_wall = static_cast<int>(r.attr_int(file, "top_wall"));
     {
@@ -491,7 +494,7 @@ History read_history(const std::string& path) {
         for (hsize_t k = 0; k < e; ++k) {
             if (bond[k] < 0 || bond[k] >= static_cast<int>(nb))
                 r.fail("event " + std::to_string(k) + " names a bond that does not exist");
-            if (mode[k] != 1 && mode[k] != 2)
+            if (mode[k] < 1 || mode[k] > 3)
                 r.fail("event " + std::to_string(k) + " has an unknown break mode");
             h.events.push_back({step[k], time[k], bond[k], bi[k], bj[k],
                                 static_cast<BondState>(mode[k]), point.col(k), normal.col(k),

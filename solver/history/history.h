@@ -70,6 +70,9 @@ struct History {
     std::string path;  ///< where it was read from (empty when built in memory)
     // Metadata.
     std::string case_name, case_text, fragkit_version = kFragkitVersion;
+    /// What made it: "fragkit run", or "yade import" / "lammps import" (docs/interop.md),
+    /// which carry no walls and no time series.
+    std::string source = "fragkit run";
     std::uint64_t seed = 0;
     int top_wall = 0;
     Material material;
@@ -90,6 +93,8 @@ struct History {
     int peak_row() const;
     /// Snapshot with this label (the last one if several), or nullptr.
     const Snapshot* snapshot(const std::string& label) const;
+    /// True for a history fragkit's solver wrote (walls, series and peak all present).
+    bool from_run() const { return source == "fragkit run"; }
 };
 
 /// Write the whole history to `path` atomically (temporary file + rename).

@@ -17,7 +17,14 @@
 
 namespace fragkit {
 
-enum class BondState : std::uint8_t { Intact = 0, BrokenTensile = 1, BrokenShear = 2 };
+/// A bond's state. BrokenUnspecified is never produced by fragkit's own law: it marks breaks
+/// imported from codes that record no failure mode (LAMMPS BPM, docs/interop.md).
+enum class BondState : std::uint8_t {
+    Intact = 0,
+    BrokenTensile = 1,
+    BrokenShear = 2,
+    BrokenUnspecified = 3,
+};
 
 struct ParallelBond {
     static constexpr std::string_view name = "linearpbond";

@@ -85,4 +85,39 @@ set -e
 [ $rc -eq 2 ] && grep -q "not an HDF5 file" "$T/notah5.err"
 check "a file that is not a history is refused clearly"
 
+# Other codes: pack --import/--export round trip, YADE and LAMMPS imports analysed and rendered.
+DATA="$(dirname "$0")/../data"
+"$F" pack --import "$DATA/yade/balls.txt" -o "$T/exported.txt" --json > "$T/imp1.json"
+"$F" pack --import "$T/exported.txt" -o "$T/exported2.txt" --json > "$T/imp2.json"
+cmp <(grep -v '^#' "$T/exported.txt") <(grep -v '^#' "$T/exported2.txt")
+$PY - "$T/imp1.json" "$T/imp2.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["balls"] == b["balls"] == 267 and a["bonds"] == b["bonds"] > 0, (a, b)
+PY
+check "pack --import/--export: same balls, same bonds"
+
+"$F" import yade "$DATA/yade/balls.txt" "$DATA/yade/cracks_sample.txt" -o "$T/yade.h5" \
+    --interaction-factor 1.001 --contacts 90,270 --json > "$T/yade.json"
+"$F" fragments "$T/yade.h5" --json > "$T/yade_frag.json"
+$PY - "$T/yade.json" "$T/yade_frag.json" "$DATA/yade/yade_summary.json" <<'PY'
+import json, sys
+imp, frag, yade = (json.load(open(p)) for p in sys.argv[1:])
+assert imp["bonds"] == yade["bonds"] and imp["broken_tensile"] == yade["broken_tensile"], (imp, yade)
+assert imp["broken_shear"] == yade["broken_shear"], (imp, yade)
+assert len(frag["fragments"]) == yade["fragments"], (frag["fragments"][:3], yade)
+PY
+"$F" render "$T/yade.h5" -o "$T/yade.png" > /dev/null
+$PY -c "import sys; d=open(sys.argv[1],'rb').read(24); assert d[:8]==b'\x89PNG\r\n\x1a\n'" "$T/yade.png"
+set +e
+"$F" criteria "$T/yade.h5" 2> "$T/yade_crit.err"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "yade import: it has no wall forces" "$T/yade_crit.err"
+check "import yade: counts match YADE's, renders, criteria refused clearly"
+
+"$F" import lammps "$DATA/lammps/grain.data" "$DATA/lammps/broken.dump" -o "$T/lammps.h5" \
+    --columns time,id1,id2,x,y,z --contacts 90,270 > /dev/null
+"$F" classify "$T/lammps.h5" --json | $PY -c "import json,sys; j=json.load(sys.stdin); assert j['label']=='diametral' and j['broken_unspecified']==58, j['label']"
+check "import lammps: the planted split classifies as diametral"
+
 echo "cli: $passed passed, 0 failed"

@@ -151,6 +151,29 @@ TEST(CaseFile, BaseCaseIsOverlaidAndErrorsNameTheirOwnFile) {
     }
 }
 
+TEST(CaseFile, KeysOverridingABaseKeepTheirOwnLocation) {
+    // Regression: toml++ drops source locations on copy, so an overriding key once reported
+    // "child.toml:0:0" and a relative packing path set two bases down was resolved beside
+    // the top file.
+    const fs::path dir = fs::temp_directory_path() / "fragkit_tests" / "base2";
+    fs::create_directories(dir / "sub" / "deeper");
+    std::ofstream(dir / "root.toml") << "[material]\nfriction = 0.3\n[[walls]]\nkind = \"plate\"\nangle_deg = 90\n";
+    std::ofstream(dir / "sub" / "deeper" / "mid.toml")
+        << "base = \"../../root.toml\"\n[grain]\npacking = \"balls.txt\"\n";
+    std::ofstream(dir / "top.toml") << "base = \"sub/deeper/mid.toml\"\n[material]\nfriction = \"high\"\n";
+    try {
+        read_case((dir / "top.toml").string());
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("top.toml:3:12: key 'material.friction'"), std::string::npos)
+            << e.what();
+    }
+    std::ofstream(dir / "top.toml") << "base = \"sub/deeper/mid.toml\"\n[material]\nfriction = 0.1\n";
+    const CaseSpec c = read_case((dir / "top.toml").string());
+    EXPECT_EQ(c.packing_file, (dir / "sub" / "deeper" / "balls.txt").lexically_normal().string());
+    EXPECT_DOUBLE_EQ(c.material.contact.friction, 0.1);
+}
+
 TEST(CaseFile, EveryShippedCaseParses) {
     // The study's configurations (mission.md): contact angles and kinds per file.
     const std::map<std::string, std::pair<std::string, std::vector<double>>> study = {
