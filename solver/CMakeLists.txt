@@ -1,5 +1,6 @@
 add_library(fragkit_solver STATIC
   bonds.cpp
+  checkpoint.cpp
   neighbors.cpp
   packing.cpp
   packing_io.cpp

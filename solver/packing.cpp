@@ -140,6 +140,7 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     m.contact.friction = 0.0;
     m.wall_contact = m.contact;
     SolverParams sp;
+    sp.detect_instability = false;
     sp.damping = 0.7;
     Simulation sim(Particles::make(centres, radii, params.density), Bonds{}, vessel(params), m, sp);
 

@@ -2,6 +2,8 @@
 // step.cpp.
 #include "simulation.h"
 
+#include "checkpoint.h"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -296,6 +298,103 @@ std::uint64_t Simulation::state_hash() const {
     mix_matrix(contacts.fs);
     mix(&step, sizeof step);
     return h;
+}
+
+}  // namespace fragkit
+
+namespace fragkit {
+
+void Simulation::save_state(StateWriter& w) const {
+    w.pod<std::int32_t>(balls.size());
+    w.pod<std::int32_t>(bonds.size());
+    w.pod<std::int32_t>(static_cast<std::int32_t>(walls.size()));
+    w.mat(balls.x), w.mat(balls.v), w.mat(balls.w), w.mat(balls.f), w.mat(balls.t);
+    w.mat(balls.radius), w.mat(balls.inv_mass), w.mat(balls.inv_inertia), w.mat(balls.mass);
+    w.mat(balls.inertia), w.vec(balls.fixed), w.mat(balls.f_ext);
+    w.vec(bonds.i), w.vec(bonds.j), w.vec(bonds.fn), w.mat(bonds.fs), w.vec(bonds.mt);
+    w.mat(bonds.mb), w.vec(bonds.state), w.vec(bonds.contact_fn), w.mat(bonds.contact_fs);
+    for (const Wall& wall : walls) {
+        w.pod(wall.displacement.x()), w.pod(wall.displacement.y()), w.pod(wall.displacement.z());
+        w.pod(wall.force.x()), w.pod(wall.force.y()), w.pod(wall.force.z());
+        w.pod<std::int32_t>(wall.contacts);
+    }
+    w.vec(contacts.i), w.vec(contacts.j), w.mat(contacts.fs), w.vec(contacts.fn);
+    w.vec(wall_contacts.wall), w.vec(wall_contacts.ball), w.mat(wall_contacts.fs);
+    w.vec(wall_contacts.fn);
+    w.pod<std::int64_t>(step);
+    w.pod(time);
+    w.pod<std::uint64_t>(events.size());
+    for (const BondBreakEvent& e : events) {
+        w.pod<std::int64_t>(e.step), w.pod(e.time), w.pod<std::int32_t>(e.bond);
+        w.pod<std::int32_t>(e.ball_i), w.pod<std::int32_t>(e.ball_j), w.pod(e.mode);
+        for (int d = 0; d < 3; ++d) w.pod(e.point[d]);
+        for (int d = 0; d < 3; ++d) w.pod(e.normal[d]);
+        w.pod(e.sigma), w.pod(e.tau);
+    }
+    w.pod(dt_), w.pod(critical_dt_), w.pod(skin_), w.pod<std::int32_t>(rebuilds_);
+    w.mat(x_at_rebuild_);
+    Eigen::Matrix3Xd wall_disp(3, static_cast<Eigen::Index>(wall_disp_at_rebuild_.size()));
+    for (std::size_t k = 0; k < wall_disp_at_rebuild_.size(); ++k) wall_disp.col(k) = wall_disp_at_rebuild_[k];
+    w.mat(wall_disp);
+    w.pod(max_ball_move2_), w.pod(ke_max_), w.pod<std::int32_t>(growth_streak_);
+}
+
+void Simulation::load_state(StateReader& r) {
+    if (r.pod<std::int32_t>() != balls.size() || r.pod<std::int32_t>() != bonds.size() ||
+        r.pod<std::int32_t>() != static_cast<std::int32_t>(walls.size()))
+        r.fail("the specimen or the walls differ from the run's");
+    r.mat(balls.x), r.mat(balls.v), r.mat(balls.w), r.mat(balls.f), r.mat(balls.t);
+    r.mat(balls.radius), r.mat(balls.inv_mass), r.mat(balls.inv_inertia), r.mat(balls.mass);
+    r.mat(balls.inertia), r.vec(balls.fixed), r.mat(balls.f_ext);
+    r.vec(bonds.i), r.vec(bonds.j), r.vec(bonds.fn), r.mat(bonds.fs), r.vec(bonds.mt);
+    r.mat(bonds.mb), r.vec(bonds.state), r.vec(bonds.contact_fn), r.mat(bonds.contact_fs);
+    for (Wall& wall : walls) {
+        for (int d = 0; d < 3; ++d) wall.displacement[d] = r.pod<double>();
+        for (int d = 0; d < 3; ++d) wall.force[d] = r.pod<double>();
+        wall.contacts = r.pod<std::int32_t>();
+    }
+    r.vec(contacts.i), r.vec(contacts.j), r.mat(contacts.fs), r.vec(contacts.fn);
+    r.vec(wall_contacts.wall), r.vec(wall_contacts.ball), r.mat(wall_contacts.fs);
+    r.vec(wall_contacts.fn);
+    step = r.pod<std::int64_t>();
+    time = r.pod<double>();
+    events.resize(r.pod<std::uint64_t>());
+    for (BondBreakEvent& e : events) {
+        e.step = r.pod<std::int64_t>(), e.time = r.pod<double>(), e.bond = r.pod<std::int32_t>();
+        e.ball_i = r.pod<std::int32_t>(), e.ball_j = r.pod<std::int32_t>(), e.mode = r.pod<BondState>();
+        for (int d = 0; d < 3; ++d) e.point[d] = r.pod<double>();
+        for (int d = 0; d < 3; ++d) e.normal[d] = r.pod<double>();
+        e.sigma = r.pod<double>(), e.tau = r.pod<double>();
+    }
+    dt_ = r.pod<double>(), critical_dt_ = r.pod<double>(), skin_ = r.pod<double>();
+    rebuilds_ = r.pod<std::int32_t>();
+    r.mat(x_at_rebuild_);
+    Eigen::Matrix3Xd wall_disp;
+    r.mat(wall_disp);
+    wall_disp_at_rebuild_.clear();
+    for (Eigen::Index k = 0; k < wall_disp.cols(); ++k) wall_disp_at_rebuild_.push_back(wall_disp.col(k));
+    max_ball_move2_ = r.pod<double>(), ke_max_ = r.pod<double>(), growth_streak_ = r.pod<std::int32_t>();
+    // Consistency, then the derived per-pair scratch and incidence lists.
+    const int n = balls.size();
+    auto pairs_ok = [n](const std::vector<int>& a, const std::vector<int>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t k = 0; k < a.size(); ++k)
+            if (a[k] < 0 || b[k] < 0 || a[k] >= n || b[k] >= n) return false;
+        return true;
+    };
+    if (!pairs_ok(contacts.i, contacts.j) || !pairs_ok(bonds.i, bonds.j) ||
+        contacts.fs.cols() != contacts.size() || x_at_rebuild_.cols() != n ||
+        wall_disp_at_rebuild_.size() != walls.size())
+        r.fail("pair lists and ball counts disagree");
+    for (std::size_t k = 0; k < wall_contacts.wall.size(); ++k)
+        if (wall_contacts.wall[k] < 0 || wall_contacts.wall[k] >= static_cast<int>(walls.size()) ||
+            wall_contacts.ball[k] < 0 || wall_contacts.ball[k] >= n)
+            r.fail("a wall contact names a wall or ball that does not exist");
+    contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    contact_inc_.build(n, contacts.i, contacts.j);
+    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    bond_inc_.build(n, bonds.i, bonds.j);
+    finite_ = true;
 }
 
 }  // namespace fragkit

@@ -14,6 +14,9 @@
 
 namespace fragkit {
 
+class StateWriter;
+class StateReader;
+
 struct Material {
     LinearContact::Params contact;       ///< ball-ball linear part
     LinearContact::Params wall_contact;  ///< ball-wall contacts
@@ -29,6 +32,9 @@ struct SolverParams {
     /// Let a requested dt exceed the stability estimate. Only for tests that show the
     /// estimate is not arbitrarily small; a run never sets it.
     bool allow_unstable_dt = false;
+    /// Stop on geometric kinetic-energy growth (kStepEnergyGrowth). Packing turns it off: its
+    /// random start with large overlaps is violent by design, and its calm cycles tame it.
+    bool detect_instability = true;
 };
 
 /// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.
@@ -41,7 +47,21 @@ enum StepStatus : std::uint32_t {
     /// The requested dt exceeds the critical time step estimated for the current contacts:
     /// lower `dt`, or leave it 0 for the automatic one.
     kStepTimestepTooLarge = 1u << 1,
+    /// The largest kinetic energy of any ball grew kEnergyGrowthFactor-fold on each of
+    /// kEnergyGrowthSteps steps in a row: the numerical instability of a time step above the
+    /// stability limit, caught in its first steps, before bonds break by the hundred or values
+    /// reach infinity. Lower dt (safety_factor); if it persists, a parameter is far off
+    /// (moduli, bond_radius_multiplier, density).
+    kStepEnergyGrowth = 1u << 2,
 };
+
+/// Geometric growth that marks an instability. Physical transients do not triple a ball's
+/// energy five steps running: from rest, energy grows as a power of time, t^2 under a
+/// suddenly applied force, t^4 when the force itself ramps up as a contact closes, and
+/// ((n+1)/n)^4 >= 3 holds only for n <= 3. The unstable mode of central differences grows
+/// geometrically (about tenfold a step at 2.5x the estimate on tests/run small specimens).
+inline constexpr double kEnergyGrowthFactor = 3.0;
+inline constexpr int kEnergyGrowthSteps = 5;
 
 /// Ball-ball contact candidates: every pair within the Verlet skin, sorted by (i, j), with the
 /// shear force each keeps between steps.
@@ -119,6 +139,14 @@ public:
     /// Recompute the neighbour lists and the time step now (after changing state by hand).
     void refresh();
 
+    /// Everything the following steps depend on (checkpoint.h): balls, bonds, contacts with
+    /// their shear history, walls, step, time, events, and the neighbour-list and stability
+    /// bookkeeping. load_state expects a Simulation built from the same specimen, walls,
+    /// material and parameters, and replaces its runtime state wholesale, so the next steps
+    /// are bitwise those the saved run would have taken.
+    void save_state(StateWriter& w) const;
+    void load_state(StateReader& r);
+
 private:
     void rebuild_neighbours();
     void update_timestep();
@@ -139,6 +167,8 @@ private:
     std::vector<Vec3> wall_disp_at_rebuild_;
     double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated in integrate)
     bool finite_ = true;           ///< the last step's forces and positions were all finite
+    double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
+    int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<PairLoad> bond_load_, contact_load_;
     Incidence bond_inc_, contact_inc_;
     std::vector<int> broken_now_;

@@ -64,6 +64,7 @@ std::uint32_t Simulation::step_once() {
     ++step;
     time += dt_;
     if (!finite_) status |= kStepNonFinite;
+    if (growth_streak_ >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
     return status;
 }
 
@@ -264,7 +265,10 @@ void Simulation::integrate() {
     };
     double max_move2 = max_ball_move2_;
     bool finite = true;  // NaN or infinity anywhere in a ball's force or position
-#pragma omp parallel for schedule(static) reduction(max : max_move2) reduction(&& : finite) \
+    // The largest energy of one ball: a max reduction, so the instability test gives the same
+    // answer for any thread count (a sum's rounding would depend on it).
+    double ke_max = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_move2, ke_max) reduction(&& : finite) \
     if (n > kParallelMin)
     for (int b = 0; b < n; ++b) {
         finite = finite && std::isfinite(balls.f.col(b).sum() + balls.t.col(b).sum());
@@ -276,12 +280,19 @@ void Simulation::integrate() {
             }
         }
         balls.x.col(b) += balls.v.col(b) * dt;
+        ke_max = std::max(ke_max, balls.mass[b] * balls.v.col(b).squaredNorm() +
+                                      balls.inertia[b] * balls.w.col(b).squaredNorm());
         const double move2 = (balls.x.col(b) - x_at_rebuild_.col(b)).squaredNorm();
         finite = finite && std::isfinite(move2);
         max_move2 = std::max(max_move2, move2);
     }
     max_ball_move2_ = max_move2;
     finite_ = finite;
+    ke_max *= 0.5;
+    growth_streak_ = (params.detect_instability && ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_)
+                         ? growth_streak_ + 1
+                         : 0;
+    ke_max_ = ke_max;
     for (Wall& w : walls) w.displacement += w.def.velocity * dt;
 }
 

@@ -10,6 +10,7 @@ add_executable(fragkit_tests
   run/history_test.cpp
   run/run_test.cpp
   run/interop_test.cpp
+  run/reliability_test.cpp
   analysis/analysis_test.cpp
   render/render_test.cpp
 )

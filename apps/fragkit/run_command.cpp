@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "solver/run/calibrate.h"
 #include "solver/bonds.h"
+#include "solver/checkpoint.h"
 #include "solver/neighbors.h"
 #include "solver/run/run.h"
 
@@ -124,17 +125,46 @@ bool load_case(const char* cmd, const std::string& path, CaseSpec& out) {
 }
 
 struct RunArgs {
-    std::string case_path, out_dir;
+    std::string case_path, out_dir, resume;
     bool json = false;
     int threads = 0;
 };
 
-void run_command(const RunArgs& a) {
+// The case a checkpoint was written for: its path is the first line of OUT/case_path.txt.
+std::string resumed_case_path(const std::string& out_dir) {
+    std::ifstream in(std::filesystem::path(out_dir) / "case_path.txt");
+    std::string path;
+    std::getline(in, path);
+    return path;
+}
+
+void run_command(RunArgs a) {
+    namespace fs = std::filesystem;
+    if (!a.resume.empty()) {
+        if (!a.out_dir.empty() && fs::path(a.out_dir) != fs::path(a.resume)) {
+            std::fprintf(stderr, "fragkit run: --resume names the output directory; -o is not needed\n");
+            set_exit_code(2);
+            return;
+        }
+        a.out_dir = a.resume;
+        const std::string recorded = resumed_case_path(a.out_dir);
+        if (a.case_path.empty()) a.case_path = recorded;
+        if (a.case_path.empty()) {
+            std::fprintf(stderr, "fragkit run: %s holds no run to resume (no case_path.txt)\n",
+                         a.out_dir.c_str());
+            set_exit_code(2);
+            return;
+        }
+    } else if (a.case_path.empty() || a.out_dir.empty()) {
+        std::fprintf(stderr, "fragkit run: give a case file and -o OUT/, or --resume OUT/\n");
+        set_exit_code(2);
+        return;
+    }
     CaseSpec c;
     if (!load_case("run", a.case_path, c)) return;
     if (a.threads > 0) omp_set_num_threads(a.threads);
-    namespace fs = std::filesystem;
     std::error_code ec;
+    const bool created = !fs::exists(a.out_dir);
     fs::create_directories(a.out_dir, ec);
     if (ec) {
         std::fprintf(stderr, "fragkit run: cannot create %s: %s\n", a.out_dir.c_str(),
@@ -148,6 +178,10 @@ void run_command(const RunArgs& a) {
     ProgressDisplay display;
     RunOptions opt;
     opt.history_path = history;
+    opt.checkpoint_path = (fs::path(a.out_dir) / "checkpoint.bin").string();
+    opt.resume = !a.resume.empty();
+    if (!opt.resume)  // so that --resume finds the case again
+        std::ofstream(fs::path(a.out_dir) / "case_path.txt") << fs::absolute(a.case_path).string() << "\n";
     opt.stop = &g_stop;
     opt.on_stage = [](const char* s) { std::fprintf(stderr, "fragkit: %s\n", s); };
     opt.on_progress = [&display](const RunProgress& p) { display(p); };
@@ -157,6 +191,18 @@ void run_command(const RunArgs& a) {
     } catch (const InputError& e) {
         display.finish();
         std::fprintf(stderr, "fragkit run: %s\n", e.what());
+        set_exit_code(2);
+        // Nothing of this run may stay behind: the error came before its first output.
+        if (created && !opt.resume) fs::remove_all(a.out_dir, ec);
+        return;
+    } catch (const CheckpointError& e) {
+        display.finish();
+        std::fprintf(stderr, "fragkit run: cannot resume: %s\n", e.what());
+        set_exit_code(2);
+        return;
+    } catch (const HistoryError& e) {
+        display.finish();
+        std::fprintf(stderr, "fragkit run: cannot resume: %s\n", e.what());
         set_exit_code(2);
         return;
     } catch (const std::exception& e) {
@@ -173,7 +219,8 @@ void run_command(const RunArgs& a) {
     if (s.interrupted) {
         const int sig = g_signal.load();
         std::fprintf(stderr, "fragkit run: interrupted by %s; the history holds everything up to "
-                             "the stop\n", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+                             "the stop; continue with: fragkit run --resume %s\n",
+                     sig == SIGTERM ? "SIGTERM" : "SIGINT", a.out_dir.c_str());
         set_exit_code(128 + (sig ? sig : SIGINT));
     } else if (!s.error.empty()) {
         std::fprintf(stderr, "fragkit run: stopped: %s; the history is kept\n", s.error.c_str());
@@ -358,8 +405,13 @@ void set_exit_code(int code) { g_exit = code; }
 void add_run(CLI::App& app) {
     auto args = std::make_shared<RunArgs>();
     CLI::App* cmd = app.add_subcommand("run", "run a case file and write its fracture history");
-    cmd->add_option("case", args->case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("-o,--out", args->out_dir, "output directory (run.h5, summary.json)")->required();
+    cmd->add_option("case", args->case_path, "case file (TOML)")->check(CLI::ExistingFile);
+    cmd->add_option("-o,--out", args->out_dir,
+                    "output directory (run.h5, summary.json, checkpoint.bin while running)");
+    cmd->add_option("--resume", args->resume,
+                    "continue the killed or interrupted run in this output directory from its "
+                    "last checkpoint; the result is bitwise the uninterrupted run's")
+        ->check(CLI::ExistingDirectory);
     cmd->add_flag("--json", args->json, "print the summary as JSON");
     cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)");
     cmd->callback([args] { run_command(*args); });

@@ -177,6 +177,12 @@ public:
 
     const std::string& path() const { return path_; }
 
+    /// "FILE:LINE:COLUMN" of a key that was given, for checks made later (empty if absent).
+    std::string location(const std::string& key) const {
+        const toml::node* n = t_.get(key);
+        return n ? where(path_, n->source()) : std::string();
+    }
+
 private:
     const toml::table& t_;
     std::string path_, prefix_;
@@ -317,7 +323,10 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.min_peak_load = k.number("min_peak_load", r.min_peak_load, 0, kInf, false, " [N]");
         r.max_travel = k.number("max_travel", r.max_travel, 0, 1, true, " [m]");
         r.dt = k.number("dt", 0.0, 0, 1, false, " [s]");
-        r.safety_factor = k.number("safety_factor", r.safety_factor, 0, 1, true);
+        r.dt_location = k.location("dt");
+        // Above 1 the estimate's margin is spent (the measured limit is 1.8-2x it, physics.md);
+        // allowed up to 4 so that the instability detector can be shown to work.
+        r.safety_factor = k.number("safety_factor", r.safety_factor, 0, 4, true);
         r.sample_every = k.integer("sample_every", r.sample_every, 1, 1000000);
         r.settle_steps = k.integer("settle_steps", r.settle_steps, 0, 100000000);
         k.finish();
@@ -326,6 +335,7 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         Keys k(*t, path, "output.");
         c.output.snapshot_every_travel = k.number("snapshot_every_travel", 0.0, 0, 1, false, " [m]");
         c.output.snapshot_travels = k.numbers("snapshot_travels", 0.0);
+        c.output.checkpoint_every = k.integer("checkpoint_every", c.output.checkpoint_every, 0, 1000000000);
         k.finish();
     }
     top.finish();

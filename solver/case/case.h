@@ -30,6 +30,7 @@ struct RunControl {
     double min_peak_load = 10.0;      ///< the drop rule applies once the peak exceeds this [N]
     double max_travel = 0.004;        ///< stop at this top-wall travel [m]
     double dt = 0;                    ///< time step [s]; 0 = safety_factor x estimate
+    std::string dt_location;          ///< where dt was set (FILE:LINE:COLUMN), for later checks
     double safety_factor = 0.8;       ///< [-]
     long sample_every = 200;          ///< time-series sample interval [steps]
     long settle_steps = 2000;         ///< settling after the vessel is removed [steps]
@@ -38,6 +39,7 @@ struct RunControl {
 struct OutputControl {
     double snapshot_every_travel = 0;       ///< snapshots every this much travel [m]; 0 = none
     std::vector<double> snapshot_travels;   ///< and at these travels [m]
+    long checkpoint_every = 25000;          ///< checkpoint interval [steps]; 0 = none
 };
 
 struct CaseSpec {

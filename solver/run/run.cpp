@@ -1,7 +1,12 @@
 #include "run.h"
 
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <utility>
 
+#include "solver/checkpoint.h"
 #include "solver/neighbors.h"
 
 namespace fragkit {
@@ -129,6 +134,94 @@ Packing grain_packing(const CaseSpec& c, const PackingProgress& progress) {
     return p;
 }
 
+namespace {
+
+// The loop's own state between samples: with the simulation's, all a resumed run needs.
+struct LoopState {
+    double peak = 0, travel_at_peak = 0, next_snap = 0;
+    std::uint64_t next_planned = 0;
+    bool have_peak = false;
+    double ubf_sum = 0, max_ubf = 0;
+    std::int64_t ubf_n = 0;
+    // History sizes at the checkpoint (the peak snapshot is kept apart until the end).
+    std::uint64_t series = 0, events = 0, snapshots = 0;
+    std::int64_t next_checkpoint = 0;
+};
+
+void save_snapshot(StateWriter& w, const Snapshot& s) {
+    w.str(s.label);
+    w.pod<std::int64_t>(s.step);
+    w.pod(s.time), w.pod(s.load), w.pod(s.travel);
+    w.mat(s.x), w.vec(s.intact), w.mat(s.wall_points);
+    w.vec(s.contact_wall), w.vec(s.contact_ball), w.mat(s.contact_point), w.mat(s.contact_force);
+}
+
+Snapshot load_snapshot(StateReader& r) {
+    Snapshot s;
+    s.label = r.str();
+    s.step = r.pod<std::int64_t>();
+    s.time = r.pod<double>(), s.load = r.pod<double>(), s.travel = r.pod<double>();
+    r.mat(s.x), r.vec(s.intact), r.mat(s.wall_points);
+    r.vec(s.contact_wall), r.vec(s.contact_ball), r.mat(s.contact_point), r.mat(s.contact_force);
+    return s;
+}
+
+void save_wall_def(StateWriter& w, const WallDef& d) {
+    w.str(d.name);
+    w.pod(d.kind);
+    for (const Vec3* v : {&d.point, &d.normal, &d.u_axis, &d.velocity})
+        for (int k = 0; k < 3; ++k) w.pod((*v)[k]);
+    w.pod(d.half_u), w.pod(d.half_v), w.pod(d.radius);
+}
+
+WallDef load_wall_def(StateReader& r) {
+    WallDef d;
+    d.name = r.str();
+    d.kind = r.pod<WallKind>();
+    for (Vec3* v : {&d.point, &d.normal, &d.u_axis, &d.velocity})
+        for (int k = 0; k < 3; ++k) (*v)[k] = r.pod<double>();
+    d.half_u = r.pod<double>(), d.half_v = r.pod<double>(), d.radius = r.pod<double>();
+    return d;
+}
+
+SolverParams solver_params(const CaseSpec& c) {
+    SolverParams sp;
+    sp.damping = c.damping;
+    sp.safety_factor = c.run.safety_factor;
+    sp.dt = c.run.dt;
+    return sp;
+}
+
+void write_checkpoint(const std::string& path, const CaseSpec& c, const PackingReport& packing,
+                      const LoopState& loop, const Snapshot& peak, const Simulation& sim) {
+    StateWriter w;
+    w.str(c.text);
+    w.pod(packing);
+    w.pod(loop);
+    if (loop.have_peak) save_snapshot(w, peak);
+    w.pod<std::uint64_t>(sim.walls.size());
+    for (const Wall& wall : sim.walls) save_wall_def(w, wall.def);
+    sim.save_state(w);
+    w.save(path);
+}
+
+std::string step_error(std::uint32_t status) {
+    if (status & kStepNonFinite)
+        return "non-finite state: the time step is too large for the stiffnesses or the initial "
+               "overlaps are too large (lower run.safety_factor or run.dt)";
+    if (status & kStepEnergyGrowth)
+        return "unstable: the kinetic energy grew without bound (a ball's energy grew " +
+               std::to_string(static_cast<int>(kEnergyGrowthFactor)) + "-fold on each of " +
+               std::to_string(kEnergyGrowthSteps) +
+               " steps in a row): the time step is above the stability limit (lower "
+               "run.safety_factor or run.dt); if it persists, a parameter is far off (moduli, "
+               "bond_radius_multiplier, density)";
+    return "the requested run.dt exceeds the stability estimate (lower it or set it to 0 for "
+           "the automatic step)";
+}
+
+}  // namespace
+
 RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     const auto t0 = Clock::now();
     auto stage = [&](const char* s) {
@@ -136,109 +229,172 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     };
     RunSummary sum;
     sum.case_name = c.name;
+    std::unique_ptr<Simulation> simp;
+    std::unique_ptr<HistoryWriter> writer;
+    std::vector<WallRecord> records;
+    LoopState loop;
+    Snapshot peak_snapshot;
+    std::uint32_t settle_status = kStepOk;  // a settling problem stops the run at its first sample
+    const long every = opt.checkpoint_path.empty() ? 0 : c.output.checkpoint_every;
 
-    stage("packing");
-    Packing packing = grain_packing(c);
-    sum.packing = packing.report;
-    Particles balls = Particles::make(packing.centres, packing.radii, c.packing.density);
+    if (opt.resume) {
+        stage("resuming from the checkpoint");
+        StateReader r(opt.checkpoint_path);
+        if (r.str() != c.text)
+            throw InputError(c.path + ": the case file (or a base it names) changed since the run "
+                                      "started; resume needs the very same case");
+        sum.packing = r.pod<PackingReport>();
+        loop = r.pod<LoopState>();
+        if (loop.have_peak) peak_snapshot = load_snapshot(r);
+        std::vector<WallDef> defs(r.pod<std::uint64_t>());
+        if (defs.size() > 1000) r.fail("an impossible wall count");
+        for (WallDef& d : defs) d = load_wall_def(r);
+        History h = read_history(opt.history_path);
+        if (h.series.size() < loop.series || h.events.size() < loop.events ||
+            h.snapshots.size() < loop.snapshots)
+            throw CheckpointError(opt.checkpoint_path + ": the history " + opt.history_path +
+                                  " holds less than the checkpoint (it is not this run's)");
+        // Rows after the checkpoint (a later flush, the end snapshot of an interrupted run)
+        // are rewritten by the resumed steps exactly as the first run wrote them.
+        h.series.resize(loop.series);
+        h.events.resize(loop.events);
+        h.snapshots.resize(loop.snapshots);
+        std::vector<Vec3> centres;
+        std::vector<double> radii;
+        for (int b = 0; b < h.balls(); ++b) centres.push_back(h.x0.col(b)), radii.push_back(h.radius[b]);
+        // The installed pairs, with zero forces: load_state then sets every array.
+        Bonds bonds;
+        const int nb = h.bonds();
+        bonds.i = h.bond_i;
+        bonds.j = h.bond_j;
+        bonds.fn.assign(nb, 0.0);
+        bonds.mt.assign(nb, 0.0);
+        bonds.state.assign(nb, BondState::Intact);
+        bonds.contact_fn.assign(nb, 0.0);
+        bonds.fs.setZero(3, nb);
+        bonds.mb.setZero(3, nb);
+        bonds.contact_fs.setZero(3, nb);
+        Material m = c.material;
+        m.wall_contact.friction = c.walls.front().friction;
+        simp = std::make_unique<Simulation>(Particles::make(centres, radii, c.packing.density),
+                                            std::move(bonds), defs, m, solver_params(c));
+        simp->load_state(r);
+        if (!r.at_end()) r.fail("unread data at the end");
+        records = h.walls;
+        writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
+    } else {
+        stage("packing");
+        Packing packing = grain_packing(c);
+        sum.packing = packing.report;
+        Particles balls = Particles::make(packing.centres, packing.radii, c.packing.density);
 
-    stage("bonding and settling");
-    // Bonds on every pair within the installation gap, with zero force; the vessel is gone
-    // and contact histories start from zero (the study's reset), then the grain settles.
-    Bonds bonds = install_bonds(balls, c.installation_gap);
-    SolverParams sp;
-    sp.damping = c.damping;
-    sp.safety_factor = c.run.safety_factor;
-    sp.dt = c.run.dt;
-    Simulation sim(std::move(balls), std::move(bonds), {}, c.material, sp);
-    std::uint32_t status = sim.advance(c.run.settle_steps);
-    sim.balls.v.setZero();
-    sim.balls.w.setZero();
+        stage("bonding and settling");
+        // Bonds on every pair within the installation gap, with zero force; the vessel is gone
+        // and contact histories start from zero (the study's reset), then the grain settles.
+        Bonds bonds = install_bonds(balls, c.installation_gap);
+        simp = std::make_unique<Simulation>(std::move(balls), std::move(bonds), std::vector<WallDef>{},
+                                            c.material, solver_params(c));
+        Simulation& sim = *simp;
+        if (c.run.dt > 0 && c.run.dt > sim.critical_dt()) {
+            char msg[256];
+            std::snprintf(msg, sizeof msg,
+                          ": key 'run.dt': %.4g s is above this specimen's stability estimate "
+                          "%.4g s; lower it, or leave it 0 for %.2g x the estimate",
+                          c.run.dt, sim.critical_dt(), c.run.safety_factor);
+            throw InputError((c.run.dt_location.empty() ? c.path : c.run.dt_location) + msg);
+        }
+        settle_status = sim.advance(c.run.settle_steps);
+        sim.balls.v.setZero();
+        sim.balls.w.setZero();
+
+        // Loading walls, touching the settled grain.
+        for (std::size_t k = 0; k < c.walls.size(); ++k) {
+            WallDef d = place_wall(c.walls[k], sim.balls, static_cast<int>(k));
+            WallRecord r{d.name, to_string(c.walls[k].kind), c.walls[k].angle_deg, d.normal, d.point,
+                         d.radius, d.velocity};
+            records.push_back(r);
+            sim.walls.push_back(Wall{d});
+        }
+        // Per-wall friction: each wall may set its own; the solver has one wall law, so a case
+        // with mixed frictions uses the first wall's (all study cases use one value).
+        sim.material.wall_contact.friction = c.walls.front().friction;
+        // Steps and times count on from bond installation, so any bond that broke while
+        // settling keeps its event; loading starts at the "start" snapshot.
+        sim.refresh();
+
+        History h;
+        h.case_name = c.name;
+        h.case_text = c.text;
+        h.seed = c.packing.seed;
+        h.top_wall = c.top_wall();
+        h.material = sim.material;
+        h.installation_gap = c.installation_gap;
+        h.damping = c.damping;
+        h.walls = records;
+        h.radius = sim.balls.radius;
+        h.mass = sim.balls.mass;
+        h.x0 = sim.balls.x;
+        h.bond_i = sim.bonds.i;
+        h.bond_j = sim.bonds.j;
+        writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
+        writer->history().snapshots.push_back(take_snapshot(sim, "start", writer->history().top_wall));
+        writer->flush();
+        loop.next_snap = c.output.snapshot_every_travel;
+        loop.next_checkpoint = sim.step + every;
+    }
+    Simulation& sim = *simp;
+    History& hist = writer->history();
     sum.balls = sim.balls.size();
     sum.bonds = sim.bonds.size();
-
-    // Loading walls, touching the settled grain.
-    std::vector<WallRecord> records;
-    for (std::size_t k = 0; k < c.walls.size(); ++k) {
-        WallDef d = place_wall(c.walls[k], sim.balls, static_cast<int>(k));
-        WallRecord r{d.name, to_string(c.walls[k].kind), c.walls[k].angle_deg, d.normal, d.point,
-                     d.radius, d.velocity};
-        records.push_back(r);
-        sim.walls.push_back(Wall{d});
-    }
-    // Per-wall friction: each wall may set its own; the solver has one wall law, so a case
-    // with mixed frictions uses the first wall's (all study cases use one value).
-    sim.material.wall_contact.friction = c.walls.front().friction;
-    // Steps and times count on from bond installation, so any bond that broke while settling
-    // keeps its event; loading starts at the "start" snapshot.
-    sim.refresh();
-
-    History h;
-    h.case_name = c.name;
-    h.case_text = c.text;
-    h.seed = c.packing.seed;
-    h.top_wall = c.top_wall();
-    h.material = sim.material;
-    h.installation_gap = c.installation_gap;
-    h.damping = c.damping;
-    h.walls = records;
-    h.radius = sim.balls.radius;
-    h.mass = sim.balls.mass;
-    h.x0 = sim.balls.x;
-    h.bond_i = sim.bonds.i;
-    h.bond_j = sim.bonds.j;
-    HistoryWriter writer(opt.history_path, std::move(h));
-    History& hist = writer.history();
     const int top = hist.top_wall;
-    hist.snapshots.push_back(take_snapshot(sim, "start", top));
-    writer.flush();
 
     stage("loading");
-    double peak = 0, travel_at_peak = 0, next_snap = c.output.snapshot_every_travel;
     std::vector<double> planned = c.output.snapshot_travels;
     std::sort(planned.begin(), planned.end());
-    std::size_t next_planned = 0;
-    Snapshot peak_snapshot;
-    bool have_peak = false;
     auto last_flush = Clock::now(), last_progress = Clock::now();
-    double ubf_sum = 0;
-    long ubf_n = 0;
+    // A flush writes the best peak so far too, so that a killed run still has one.
+    auto flush = [&] {
+        if (loop.have_peak) {
+            hist.snapshots.push_back(peak_snapshot);
+            writer->flush();
+            hist.snapshots.pop_back();
+        } else {
+            writer->flush();
+        }
+        last_flush = Clock::now();
+    };
     sum.stop_reason = "max_travel";
     while (true) {
-        status = sim.advance(c.run.sample_every);
+        const std::uint32_t status =
+            settle_status != kStepOk ? std::exchange(settle_status, kStepOk) : sim.advance(c.run.sample_every);
         SeriesRow row = sample(sim);
         const double load = row.force[top], travel = row.travel[top];
-        if (load > peak) {
-            peak = load;
-            travel_at_peak = travel;
+        if (load > loop.peak) {
+            loop.peak = load;
+            loop.travel_at_peak = travel;
             peak_snapshot = take_snapshot(sim, "peak", top);
-            have_peak = true;
+            loop.have_peak = true;
         }
-        if (peak > 0 && load > 0.05 * peak) {  // the loading branch, for quasi-static evidence
-            ubf_sum += row.unbalanced_ratio;
-            ++ubf_n;
-            sum.max_unbalanced_loading = std::max(sum.max_unbalanced_loading, row.unbalanced_ratio);
+        if (loop.peak > 0 && load > 0.05 * loop.peak) {  // the loading branch, for quasi-static evidence
+            loop.ubf_sum += row.unbalanced_ratio;
+            ++loop.ubf_n;
+            loop.max_ubf = std::max(loop.max_ubf, row.unbalanced_ratio);
         }
         hist.series.push_back(std::move(row));
-        while (next_planned < planned.size() && travel >= planned[next_planned]) {
+        while (loop.next_planned < planned.size() && travel >= planned[loop.next_planned]) {
             hist.snapshots.push_back(take_snapshot(sim, "interval", top));
-            ++next_planned;
+            ++loop.next_planned;
         }
-        if (next_snap > 0 && travel >= next_snap) {
+        if (loop.next_snap > 0 && travel >= loop.next_snap) {
             hist.snapshots.push_back(take_snapshot(sim, "interval", top));
-            next_snap += c.output.snapshot_every_travel;
+            loop.next_snap += c.output.snapshot_every_travel;
         }
         bool done = false;
         if (status != kStepOk) {
             sum.stop_reason = "error";
-            sum.error = (status & kStepNonFinite)
-                            ? "non-finite state: the time step is too large for the stiffnesses "
-                              "or the initial overlaps are too large (lower run.safety_factor "
-                              "or run.dt)"
-                            : "the requested run.dt exceeds the stability estimate (lower it or "
-                              "set it to 0 for the automatic step)";
+            sum.error = step_error(status);
             done = true;
-        } else if (peak >= c.run.min_peak_load && load < c.run.stop_load_fraction * peak) {
+        } else if (loop.peak >= c.run.min_peak_load && load < c.run.stop_load_fraction * loop.peak) {
             sum.stop_reason = "load_drop";
             done = true;
         } else if (travel >= c.run.max_travel) {
@@ -254,42 +410,48 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
             p.step = sim.step;
             p.travel = travel;
             p.load = load;
-            p.peak_load = peak;
+            p.peak_load = loop.peak;
             p.broken = static_cast<int>(sim.events.size());
             p.elapsed = since(t0);
             p.unbalanced = hist.series.back().unbalanced_ratio;
             p.fraction_done = std::clamp(travel / c.run.max_travel, 0.0, 1.0);
-            if (peak >= c.run.min_peak_load && load < peak)  // past the peak: heading for the drop
+            if (loop.peak >= c.run.min_peak_load && load < loop.peak)  // past the peak: heading for the drop
                 p.fraction_done = std::max(
-                    p.fraction_done, 0.5 + 0.5 * (peak - load) / ((1 - c.run.stop_load_fraction) * peak));
+                    p.fraction_done,
+                    0.5 + 0.5 * (loop.peak - load) / ((1 - c.run.stop_load_fraction) * loop.peak));
             opt.on_progress(p);
         }
         hist.events.insert(hist.events.end(), sim.events.begin() + hist.events.size(),
                            sim.events.end());  // only the new ones
         if (done) break;
-        if (since(last_flush) >= opt.flush_every_seconds) {
-            if (have_peak) {
-                // Keep the best peak so far in the file, so a killed run still has one.
-                hist.snapshots.push_back(peak_snapshot);
-                writer.flush();
-                hist.snapshots.pop_back();
-            } else {
-                writer.flush();
-            }
-            last_flush = Clock::now();
+        if (every > 0 && sim.step >= loop.next_checkpoint) {
+            // History first: the file on disk then always holds at least what the checkpoint
+            // says it does, and resuming cuts it back to exactly that.
+            while (loop.next_checkpoint <= sim.step) loop.next_checkpoint += every;
+            loop.series = hist.series.size();
+            loop.events = hist.events.size();
+            loop.snapshots = hist.snapshots.size();
+            flush();
+            write_checkpoint(opt.checkpoint_path, c, sum.packing, loop, peak_snapshot, sim);
+            if (opt.on_checkpoint) opt.on_checkpoint(sim.step);
+        } else if (since(last_flush) >= opt.flush_every_seconds) {
+            flush();
         }
     }
-    if (have_peak) hist.snapshots.push_back(peak_snapshot);
+    if (loop.have_peak) hist.snapshots.push_back(peak_snapshot);
     hist.snapshots.push_back(take_snapshot(sim, "end", top));
-    writer.flush();
+    writer->flush();
+    // A finished run needs no checkpoint; an interrupted one keeps it for --resume.
+    if (every > 0 && !sum.interrupted) std::filesystem::remove(opt.checkpoint_path);
 
-    sum.peak_load = peak;
-    sum.travel_at_peak = travel_at_peak;
+    sum.peak_load = loop.peak;
+    sum.travel_at_peak = loop.travel_at_peak;
     for (const BondBreakEvent& e : sim.events)
         (e.mode == BondState::BrokenTensile ? sum.broken_tensile : sum.broken_shear)++;
     sum.steps = sim.step;
     sum.dt = sim.dt();
-    sum.mean_unbalanced_loading = ubf_n ? ubf_sum / ubf_n : 0;
+    sum.mean_unbalanced_loading = loop.ubf_n ? loop.ubf_sum / loop.ubf_n : 0;
+    sum.max_unbalanced_loading = loop.max_ubf;
     const int peak_row = hist.peak_row();
     for (std::size_t w = 0; w < sim.walls.size(); ++w) {
         WallSummary ws{records[w].name, records[w].kind, records[w].angle_deg, 0, 0};

@@ -29,6 +29,11 @@ struct RunOptions {
     std::function<void(const RunProgress&)> on_progress;  ///< about once a second
     const std::atomic<bool>* stop = nullptr;  ///< set from a signal handler to stop cleanly
     double flush_every_seconds = 5.0;
+    /// Where checkpoints go (every case output.checkpoint_every steps); empty = none.
+    std::string checkpoint_path;
+    /// Continue from checkpoint_path and the history at history_path instead of starting.
+    bool resume = false;
+    std::function<void(long step)> on_checkpoint;  ///< after each checkpoint is written
 };
 
 struct WallSummary {
@@ -53,7 +58,9 @@ struct RunSummary {
 /// bad packing file.
 Packing grain_packing(const CaseSpec& c, const PackingProgress& progress = {});
 
-/// Run the case, writing the history to options.history_path as it goes.
+/// Run the case, writing the history to options.history_path as it goes. Throws InputError
+/// for a bad packing file or a run.dt above the specimen's stability estimate (before
+/// anything is written), CheckpointError for a checkpoint that cannot be resumed from.
 RunSummary run_case(const CaseSpec& c, const RunOptions& options);
 
 }  // namespace fragkit

@@ -120,4 +120,72 @@ check "import yade: counts match YADE's, renders, criteria refused clearly"
 "$F" classify "$T/lammps.h5" --json | $PY -c "import json,sys; j=json.load(sys.stdin); assert j['label']=='diametral' and j['broken_unspecified']==58, j['label']"
 check "import lammps: the planted split classifies as diametral"
 
+# Faults: SIGTERM stops cleanly (exit 143, a complete history); SIGKILL leaves a readable
+# history, and --resume then gives bitwise the history of an uninterrupted run.
+cat > "$T/slow.toml" <<'TOML'
+name = "slow"
+[grain]
+diameter = 0.02
+height = 0.012
+ball_diameter = 0.003
+[[walls]]
+kind = "plate"
+angle_deg = 90
+speed = 0.002
+[[walls]]
+kind = "plate"
+angle_deg = 270
+speed = 0.002
+[run]
+max_travel = 0.0015
+settle_steps = 500
+[output]
+checkpoint_every = 1000
+snapshot_every_travel = 0.0002
+TOML
+SAME="$PY $(dirname "$0")/same_history.py"
+"$F" run "$T/slow.toml" -o "$T/whole" --threads 1 > /dev/null 2>&1
+[ ! -e "$T/whole/checkpoint.bin" ]   # a finished run leaves no checkpoint
+wait_for_checkpoints() {  # until the run has written a few checkpoints
+    for _ in $(seq 1 600); do
+        [ -e "$1/checkpoint.bin" ] && [ "$($PY -c "import h5py;print(h5py.File('$1/run.h5','r')['series/step'].shape[0])" 2>/dev/null || echo 0)" -gt 100 ] && return 0
+        sleep 0.05
+    done
+    return 1
+}
+"$F" run "$T/slow.toml" -o "$T/term" --threads 1 > /dev/null 2> "$T/term.err" &
+pid=$!
+wait_for_checkpoints "$T/term"
+kill -TERM $pid
+set +e; wait $pid; rc=$?; set -e
+[ $rc -eq 143 ] && grep -q "interrupted by SIGTERM" "$T/term.err"
+"$F" fragments "$T/term/run.h5" --at end > /dev/null
+check "SIGTERM: exit 143, the history closed with its end snapshot"
+
+"$F" run "$T/slow.toml" -o "$T/killed" --threads 1 > /dev/null 2>&1 &
+pid=$!
+wait_for_checkpoints "$T/killed"
+kill -KILL $pid
+set +e; wait $pid; rc=$?; set -e
+[ $rc -eq 137 ]
+"$F" fragments "$T/killed/run.h5" --at start > /dev/null   # readable up to its last flush
+set +e; $SAME "$T/whole/run.h5" "$T/killed/run.h5" 2> /dev/null; rc=$?; set -e
+[ $rc -eq 1 ]   # the comparison can fail: a killed history is not the whole one
+"$F" run --resume "$T/killed" --threads 1 > /dev/null 2>&1
+$SAME "$T/whole/run.h5" "$T/killed/run.h5"
+"$F" run --resume "$T/term" --threads 1 > /dev/null 2>&1
+$SAME "$T/whole/run.h5" "$T/term/run.h5"
+check "SIGKILL then --resume (and SIGTERM then --resume): bitwise the uninterrupted history"
+
+sed 's/^settle_steps = 500/settle_steps = 500\ndt = 1e-4/' "$T/slow.toml" > "$T/bigdt.toml"
+set +e; "$F" run "$T/bigdt.toml" -o "$T/bigdt" 2> "$T/bigdt.err"; rc=$?; set -e
+[ $rc -eq 2 ] && grep -q "bigdt.toml:18:6: key 'run.dt': 0.0001 s is above this specimen's stability estimate" "$T/bigdt.err" && [ ! -e "$T/bigdt" ]
+check "a time step above the stability limit: exit 2, its location, no output"
+
+sed 's/^settle_steps = 500/settle_steps = 500\nsafety_factor = 2.5/' "$T/slow.toml" > "$T/unstable.toml"
+set +e; "$F" run "$T/unstable.toml" -o "$T/unstable" > /dev/null 2> "$T/unstable.err"; rc=$?; set -e
+[ $rc -eq 1 ] && grep -q "unstable: the kinetic energy grew without bound" "$T/unstable.err"
+"$F" fragments "$T/unstable/run.h5" > /dev/null   # the history is kept
+check "an unstable run stops with the instability message and keeps its history"
+
 echo "cli: $passed passed, 0 failed"
