@@ -14,9 +14,15 @@ option(FRAGKIT_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(FRAGKIT_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(FRAGKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FRAGKIT_VALIDATE "Enable expensive FRAGKIT_VALIDATE checks" OFF)
+# Rendering and the fragkit command (which links it). The sanitizer preset turns it off:
+# Mesa's EGL/llvmpipe hangs in initialisation under AddressSanitizer (docs/reliability.md).
+option(FRAGKIT_WITH_RENDER "Build render/ and the fragkit command" ON)
 # -ffp-contract=off keeps g++ from fusing a*b+c into FMA differently in different inlining
 # contexts, so results do not depend on how a function happens to be inlined (Box2D does the same).
 option(FRAGKIT_DETERMINISTIC "Disable floating-point contraction" ON)
+# libFuzzer targets for the case parser and the history reader (clang only; scripts/fuzz.sh).
+# Builds the solver, case and history libraries and the fuzzers, nothing else.
+option(FRAGKIT_FUZZ "Build the libFuzzer targets in tests/fuzz" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -34,6 +40,14 @@ endif()
 if(FRAGKIT_VALIDATE)
   target_compile_definitions(fragkit_options INTERFACE FRAGKIT_VALIDATE=1)
 endif()
+if(FRAGKIT_FUZZ)
+  target_compile_options(fragkit_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(fragkit_options INTERFACE -fsanitize=address,undefined)
+  add_subdirectory(solver)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 if(FRAGKIT_SANITIZE)
   target_compile_options(fragkit_options INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -42,8 +56,10 @@ endif()
 
 add_subdirectory(solver)
 add_subdirectory(analysis)
-add_subdirectory(render)
-add_subdirectory(apps)
+if(FRAGKIT_WITH_RENDER)
+  add_subdirectory(render)
+  add_subdirectory(apps)
+endif()
 
 if(FRAGKIT_BUILD_TESTS)
   enable_testing()

@@ -398,3 +398,36 @@ void Simulation::load_state(StateReader& r) {
 }
 
 }  // namespace fragkit
+
+namespace fragkit {
+
+Eigen::Matrix3d Simulation::average_stress(const Vec3& centre, double radius) const {
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    const double r2 = radius * radius;
+    auto inside = [&](int b) { return (balls.x.col(b) - centre).squaredNorm() <= r2; };
+    // A pair puts f_j on ball j and -f_j on ball i at x_c = x_i + (R_i + g/2) n (physics.md).
+    auto add_pair = [&](int i, int j, const Vec3& f_j) {
+        const bool in_i = inside(i), in_j = inside(j);
+        if ((!in_i && !in_j) || f_j.isZero(0.0)) return;
+        const Vec3 d = balls.x.col(j) - balls.x.col(i);
+        const double dist = d.norm();
+        const double gap = dist - balls.radius[i] - balls.radius[j];
+        const Vec3 xc = balls.x.col(i) + (balls.radius[i] + 0.5 * gap) * d / dist;
+        if (in_j) s += (xc - balls.x.col(j)) * f_j.transpose();
+        if (in_i) s -= (xc - balls.x.col(i)) * f_j.transpose();
+    };
+    for (int b = 0; b < bonds.size(); ++b) add_pair(bonds.i[b], bonds.j[b], bond_load_[b].f_j);
+    for (int c = 0; c < contacts.size(); ++c) add_pair(contacts.i[c], contacts.j[c], contact_load_[c].f_j);
+    for (int c = 0; c < wall_contacts.size(); ++c) {
+        const int b = wall_contacts.ball[c];
+        if (wall_contacts.fn[c] == 0.0 || !inside(b)) continue;
+        const WallProximity prox = wall_proximity(walls[wall_contacts.wall[c]], balls.x.col(b));
+        const double gap = prox.distance - balls.radius[b];
+        const Vec3 xc = balls.x.col(b) - (balls.radius[b] + 0.5 * gap) * prox.n;
+        const Vec3 f = wall_contacts.fn[c] * prox.n + wall_contacts.fs.col(c);
+        s += (xc - balls.x.col(b)) * f.transpose();
+    }
+    return s / (4.0 / 3.0 * kPi * radius * radius * radius);
+}
+
+}  // namespace fragkit

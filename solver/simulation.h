@@ -133,6 +133,13 @@ public:
     /// Mean |net force on a ball| / mean |contact force| (physics.md, quasi-static control).
     double unbalanced_force_ratio() const;
     int active_contacts() const;
+    /// Average stress tensor in a measurement sphere [Pa], tension positive:
+    /// sigma = (1/V) sum over balls p with centres inside, over their contacts c (bonds, ball
+    /// and wall contacts), of (x_c - x_p) (x) F_c, V the sphere's volume (the ball-based
+    /// average of PFC's measurement sphere, Potyondy & Cundall 2004 eq. 15, without the
+    /// porosity correction and with the opposite sign convention). Bond moments are not
+    /// included. Uses the forces of the last step.
+    Eigen::Matrix3d average_stress(const Vec3& centre, double radius) const;
     /// FNV-1a over the bytes of positions, velocities, spins and bond forces.
     std::uint64_t state_hash() const;
 

@@ -12,10 +12,13 @@ add_executable(fragkit_tests
   run/interop_test.cpp
   run/reliability_test.cpp
   analysis/analysis_test.cpp
-  render/render_test.cpp
 )
+if(TARGET fragkit_render)
+  target_sources(fragkit_tests PRIVATE render/render_test.cpp)
+  target_link_libraries(fragkit_tests PRIVATE fragkit::render)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
-target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::interop fragkit::analysis fragkit::render hdf5::hdf5 GTest::gtest_main
+target_link_libraries(fragkit_tests PRIVATE fragkit::run fragkit::interop fragkit::analysis hdf5::hdf5 GTest::gtest_main
                       fragkit_warnings)
 target_include_directories(fragkit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Export the glewInit shim for VTK (render/egl_context.cpp).
@@ -23,5 +26,7 @@ set_target_properties(fragkit_tests PROPERTIES ENABLE_EXPORTS ON)
 gtest_discover_tests(fragkit_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(fragkit_tests PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(TARGET fragkit)
 add_test(NAME cli.end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:fragkit>)
 add_test(NAME cli.study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_test.sh $<TARGET_FILE:fragkit>)
+endif()

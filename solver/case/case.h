@@ -42,6 +42,14 @@ struct OutputControl {
     long checkpoint_every = 25000;          ///< checkpoint interval [steps]; 0 = none
 };
 
+/// A measurement sphere: its average stress tensor is recorded with every time-series row
+/// (Simulation::average_stress), in the grain's frame (centred on the z axis).
+struct MeasureSphere {
+    std::string name;
+    Vec3 centre{0, 0, 0};  ///< [m]
+    double radius = 0;     ///< [m]
+};
+
 struct CaseSpec {
     std::string path;  ///< the file it came from
     std::string text;  ///< the file's text, stored verbatim in the history
@@ -56,6 +64,7 @@ struct CaseSpec {
     double installation_gap = 2e-6;      ///< bond installation gap [m]
     double damping = 0.7;                ///< local damping [-]
     std::vector<LoadingWall> walls;
+    std::vector<MeasureSphere> measures;
     RunControl run;
     OutputControl output;
     /// Index of the top wall (the one nearest 90 deg): its force is the case's load.

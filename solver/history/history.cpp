@@ -158,6 +158,16 @@ void write_file(const History& h, const std::string& path) {
             w.attr_vec(wg, "velocity", r.velocity);
         }
     }
+    if (!h.measures.empty()) {
+        Handle g(w.group(file, "measures"), H5Gclose);
+        w.attr_int(g, "count", static_cast<long long>(h.measures.size()));
+        for (std::size_t k = 0; k < h.measures.size(); ++k) {
+            Handle mg(w.group(g, std::to_string(k).c_str()), H5Gclose);
+            w.attr_str(mg, "name", h.measures[k].name);
+            w.attr_vec(mg, "centre", h.measures[k].centre);
+            w.attr(mg, "radius", h.measures[k].radius);
+        }
+    }
     {
         Handle g(w.group(file, "series"), H5Gclose);
         const hsize_t t = h.series.size(), nw = h.walls.size();
@@ -186,6 +196,13 @@ void write_file(const History& h, const std::string& path) {
         w.dataset(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw}, travel.data());
         w.dataset(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw}, force.data());
         w.dataset(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3}, fvec.data());
+        if (const hsize_t nm = h.measures.size(); nm > 0) {
+            std::vector<double> stress;
+            for (const SeriesRow& r : h.series)
+                for (hsize_t k = 0; k < nm; ++k)
+                    stress.insert(stress.end(), r.stress.at(k).begin(), r.stress.at(k).end());
+            w.dataset(g, "measure_stress", H5T_NATIVE_DOUBLE, {t, nm, 6}, stress.data());
+        }
     }
     {
         Handle g(w.group(file, "events"), H5Gclose);
@@ -449,6 +466,17 @@ History read_history(const std::string& path) {
         if (h.top_wall < 0 || (nw > 0 && h.top_wall >= static_cast<int>(nw)))
             r.fail("top_wall names a wall that does not exist");
     }
+    hsize_t nm = 0;
+    if (H5Lexists(file, "measures", H5P_DEFAULT) > 0) {  // optional: runs with [[measure]]
+        Handle g(r.group(file, "measures"), H5Gclose);
+        const long long count = r.attr_int(g, "count");
+        if (count < 0 || count > 10000) r.fail("an impossible measurement-sphere count");
+        nm = static_cast<hsize_t>(count);
+        for (hsize_t k = 0; k < nm; ++k) {
+            Handle mg(r.group(g, std::to_string(k).c_str()), H5Gclose);
+            h.measures.push_back({r.attr_str(mg, "name"), r.attr_vec(mg, "centre"), r.attr(mg, "radius")});
+        }
+    }
     {
         Handle g(r.group(file, "series"), H5Gclose);
         const hsize_t t = r.length(g, "step");
@@ -461,6 +489,8 @@ History read_history(const std::string& path) {
         const auto travel = r.read<double>(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw});
         const auto force = r.read<double>(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw});
         const auto fvec = r.read<double>(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3});
+        const auto stress = nm ? r.read<double>(g, "measure_stress", H5T_NATIVE_DOUBLE, {t, nm, 6})
+                               : std::vector<double>{};
         for (hsize_t k = 0; k < t; ++k) {
             SeriesRow row;
             row.step = step[k];
@@ -474,6 +504,11 @@ History read_history(const std::string& path) {
                 row.force.push_back(force[k * nw + w]);
                 row.force_vector.emplace_back(fvec[(k * nw + w) * 3], fvec[(k * nw + w) * 3 + 1],
                                               fvec[(k * nw + w) * 3 + 2]);
+            }
+            for (hsize_t m = 0; m < nm; ++m) {
+                std::array<double, 6> s;
+                for (int c = 0; c < 6; ++c) s[c] = stress[(k * nm + m) * 6 + c];
+                row.stress.push_back(s);
             }
             h.series.push_back(std::move(row));
         }

@@ -8,6 +8,7 @@
 // no such guarantee without SWMR, which h5py and h5dump cannot read after a crash).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,13 @@ struct WallRecord {
     Vec3 velocity{0, 0, 0};  ///< [m/s]
 };
 
+/// A measurement sphere (case key [[measure]]).
+struct MeasureRecord {
+    std::string name;
+    Vec3 centre{0, 0, 0};  ///< [m]
+    double radius = 0;     ///< [m]
+};
+
 /// One row of the time series.
 struct SeriesRow {
     long step = 0;
@@ -48,6 +56,8 @@ struct SeriesRow {
     int broken_shear = 0;
     double kinetic_energy = 0;       ///< [J]
     double unbalanced_ratio = 0;     ///< [-]
+    /// Per measurement sphere: average stress xx, yy, zz, xy, yz, zx, tension positive [Pa].
+    std::vector<std::array<double, 6>> stress;
 };
 
 /// The state at one instant.
@@ -78,6 +88,7 @@ struct History {
     Material material;
     double installation_gap = 0, damping = 0;
     std::vector<WallRecord> walls;
+    std::vector<MeasureRecord> measures;
     // The specimen at installation.
     Eigen::VectorXd radius, mass;  ///< [m], [kg]
     Eigen::Matrix3Xd x0;           ///< [m]

@@ -86,7 +86,7 @@ Snapshot take_snapshot(const Simulation& sim, const char* label, int top) {
     return s;
 }
 
-SeriesRow sample(const Simulation& sim) {
+SeriesRow sample(const Simulation& sim, const std::vector<MeasureSphere>& spheres) {
     SeriesRow r;
     r.step = sim.step;
     r.time = sim.time;
@@ -99,6 +99,11 @@ SeriesRow sample(const Simulation& sim) {
         (e.mode == BondState::BrokenTensile ? r.broken_tensile : r.broken_shear)++;
     r.kinetic_energy = sim.kinetic_energy();
     r.unbalanced_ratio = sim.unbalanced_force_ratio();
+    for (const MeasureSphere& m : spheres) {
+        const Eigen::Matrix3d s = sim.average_stress(m.centre, m.radius);
+        r.stress.push_back({s(0, 0), s(1, 1), s(2, 2), 0.5 * (s(0, 1) + s(1, 0)),
+                            0.5 * (s(1, 2) + s(2, 1)), 0.5 * (s(2, 0) + s(0, 2))});
+    }
     return r;
 }
 
@@ -331,6 +336,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         h.installation_gap = c.installation_gap;
         h.damping = c.damping;
         h.walls = records;
+        for (const MeasureSphere& m : c.measures) h.measures.push_back({m.name, m.centre, m.radius});
         h.radius = sim.balls.radius;
         h.mass = sim.balls.mass;
         h.x0 = sim.balls.x;
@@ -367,7 +373,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     while (true) {
         const std::uint32_t status =
             settle_status != kStepOk ? std::exchange(settle_status, kStepOk) : sim.advance(c.run.sample_every);
-        SeriesRow row = sample(sim);
+        SeriesRow row = sample(sim, c.measures);
         const double load = row.force[top], travel = row.travel[top];
         if (load > loop.peak) {
             loop.peak = load;

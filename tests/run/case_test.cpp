@@ -151,6 +151,22 @@ TEST(CaseFile, BaseCaseIsOverlaidAndErrorsNameTheirOwnFile) {
     }
 }
 
+TEST(CaseFile, NonAsciiTextIsASyntaxErrorOutsideStringsAndFineInside) {
+    // Found by tests/fuzz/fuzz_case (tests/fuzz/regressions/): toml++ 3.3.0 hit undefined
+    // behaviour on a non-ASCII character where it tests for whitespace. The messages below
+    // are toml++'s own, with fragkit's location.
+    std::string e = error_of("[material]\ninstallation_gap = \xce\x9a\xd2\xc4\n" + std::string(kWalls));
+    EXPECT_EQ(e.rfind("case.toml:2:", 0), 0u) << e;
+    EXPECT_NE(e.find("syntax error"), std::string::npos) << e;
+    e = error_of("name =\"\"\"\\\n\xd2\x91\x0fgrain\n" + std::string(kWalls));
+    EXPECT_NE(e.find("syntax error"), std::string::npos) << e;
+    // In strings and comments it is fine: TOML allows it there.
+    const std::string ok = "name = \"gr\xc3\xa4in \\\" \xce\x9a\"  # \xce\x9a\n" + std::string(kWalls);
+    EXPECT_EQ(parse_case(ok, "case.toml").name, "gr\xc3\xa4in \" \xce\x9a");
+    const std::string ml = "name = \"\"\"\\\n   \xce\x9a\"\"\"\n" + std::string(kWalls);
+    EXPECT_EQ(parse_case(ml, "case.toml").name, "\xce\x9a");
+}
+
 TEST(CaseFile, KeysOverridingABaseKeepTheirOwnLocation) {
     // Regression: toml++ drops source locations on copy, so an overriding key once reported
     // "child.toml:0:0" and a relative packing path set two bases down was resolved beside

@@ -44,9 +44,9 @@ void expect_same(const History& a, const History& b) {
 }
 
 CaseSpec checkpointed_case() {
-    // Slow walls: ~30 checkpoints over the run, interval snapshots on the way.
-    return parse_case(test::small_case_text(0.01, 0.003) +
-                          "[output]\ncheckpoint_every = 1000\nsnapshot_every_travel = 0.0002\n",
+    // A checkpoint every 400 steps (some 15 over the run), interval snapshots on the way.
+    return parse_case(test::small_case_text(0.05, 0.003) +
+                          "[output]\ncheckpoint_every = 400\nsnapshot_every_travel = 0.0002\n",
                       "ckpt.toml");
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -134,6 +135,62 @@ TEST(Run, AHistoryKilledMidRunIsReadable) {
     EXPECT_GT(h.series.size(), 0u);
     EXPECT_NE(h.snapshot("start"), nullptr);
     EXPECT_EQ(h.snapshot("end"), nullptr);  // it never got there
+}
+
+TEST(Run, MeasurementSphereAroundTheGrainBalancesTheWallForces) {
+    // For a sphere holding every ball, sum_p sum_c (x_c - x_p) (x) F_c equals
+    // sum over wall contacts of x_c (x) F_c minus sum_p x_p (x) F_p,net: internal pairs cancel.
+    // Quasi-statically the net forces vanish, so sigma_yy V = sum_w y_w F_w,y with each plate
+    // at y_w pushing F_w = P_w n_w on the grain. A small sphere at the centre measures too.
+    const CaseSpec c = parse_case(test::small_case_text(0.01) +
+                                      "[[measure]]\nname = \"all\"\nradius = 0.05\n"
+                                      "[[measure]]\nname = \"core\"\ncentre = [0, 0, 0]\nradius = 0.004\n",
+                                  "measure.toml");
+    RunOptions opt;
+    opt.history_path = temp_path("measure.h5");
+    run_case(c, opt);
+    const History h = read_history(opt.history_path);
+    ASSERT_EQ(h.measures.size(), 2u);
+    EXPECT_EQ(h.measures[1].name, "core");
+    const double volume = 4.0 / 3.0 * kPi * std::pow(0.05, 3);
+    const int peak = h.peak_row();
+    const double peak_load = h.series[peak].force[h.top_wall];
+    int checked = 0, elastic = 0;
+    for (int r = 0; r < peak; ++r) {
+        const SeriesRow& row = h.series[r];
+        if (row.force[h.top_wall] < 0.3 * peak_load) continue;  // the rising branch
+        double expected = 0;
+        for (std::size_t w = 0; w < h.walls.size(); ++w) {
+            const double y = h.walls[w].point.y() + row.travel[w] * h.walls[w].normal.y();
+            expected += y * row.force[w] * h.walls[w].normal.y();
+        }
+        expected /= volume;
+        ASSERT_EQ(row.stress.size(), 2u);
+        // The residual is the net-force term, which the unbalanced ratio bounds (up to 5e-2 on
+        // this small grain at this speed); measured, it stays near 1% of sigma_yy: 3% allowed.
+        EXPECT_NEAR(row.stress[0][1], expected, 0.03 * std::abs(expected)) << "row " << r;
+        EXPECT_LT(expected, 0.0);  // compression, tension-positive convention
+        // No horizontal load: sigma_xx and the shear parts stay small beside sigma_yy.
+        EXPECT_LT(std::abs(row.stress[0][3]), 0.03 * std::abs(expected)) << "row " << r;
+        // At the centre: compression along the load, tension across it.
+        EXPECT_GT(row.stress[1][0], 0.0) << "row " << r;
+        EXPECT_LT(row.stress[1][1], 0.0) << "row " << r;
+        ++checked;
+    }
+    // The elastic stage: from 15% of the peak (past the seating of the platens) while the load
+    // still rises without a drop (the first slip or break ends it; then cracking relaxes
+    // sigma_xx and the ratio drifts to -4 and beyond). There the centre follows Hondros's
+    // elastic ratio sigma_yy / sigma_xx = (-6P/(pi D t)) / (2P/(pi D t)) = -3; the core sphere
+    // holds a few balls, so 20% is allowed (measured -2.9 to -3.4).
+    int r = 0;
+    while (r < peak && h.series[r].force[h.top_wall] < 0.15 * peak_load) ++r;
+    for (; r < peak && h.series[r + 1].force[h.top_wall] > h.series[r].force[h.top_wall]; ++r) {
+        const auto& s = h.series[r].stress[1];
+        EXPECT_NEAR(s[1] / s[0], -3.0, 0.6) << "row " << r;
+        ++elastic;
+    }
+    EXPECT_GT(checked, 5);
+    EXPECT_GE(elastic, 3);
 }
 
 }  // namespace
