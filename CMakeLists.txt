@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
 # C is required: VTK's MPI link interface needs FindMPI's C support (deps.md, pitfall 1).
-project(fragkit VERSION 0.1.0 LANGUAGES C CXX)
+project(fragkit VERSION 0.2.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -44,7 +44,7 @@ Particles fcc_cylinder(double diameter, double height) {
     return Particles::make(x, std::vector<double>(x.size(), kR), 2400.0);
 }
 
-Simulation make_specimen(const Particles& balls) {
+Simulation make_specimen(const Particles& balls, bool instability_check = true) {
     Bonds bonds = install_bonds(balls, 2e-6);
     // Plates across y (the loading direction), touching the top and bottom balls.
     const double top = balls.x.row(1).maxCoeff() + kR, bottom = balls.x.row(1).minCoeff() - kR;
@@ -57,7 +57,9 @@ Simulation make_specimen(const Particles& balls) {
     hi.point = Vec3(0, top, 0);
     hi.normal = Vec3(0, -1, 0);
     hi.velocity = Vec3(0, -0.01, 0);
-    return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, SolverParams{});
+    SolverParams sp;
+    sp.detect_instability = instability_check;
+    return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
 }  // namespace
@@ -114,12 +116,15 @@ int main(int argc, char** argv) {
     }
     std::printf("steps per run %ld, repeats %d (median reported)\n", steps, repeats);
     double base = 0.0;
-    for (int threads : {1, 2}) {
+    // The last configuration repeats one thread without the instability check (the per-step
+    // kinetic-energy reduction), for its cost against the first, measured in the same run.
+    const std::pair<int, bool> configs[] = {{1, true}, {2, true}, {1, false}};
+    for (const auto& [threads, check] : configs) {
         omp_set_num_threads(threads);
         std::vector<double> secs;
         StageTimes stages;
         for (int r = 0; r < repeats; ++r) {
-            Simulation sim = make_specimen(balls);
+            Simulation sim = make_specimen(balls, check);
             sim.advance(50);  // warm the caches and the neighbour lists
             const StageTimes before = sim.stage_times();
             const auto t0 = std::chrono::steady_clock::now();
@@ -137,11 +142,12 @@ int main(int argc, char** argv) {
         const Simulation probe = make_specimen(balls);
         const double ball_steps = double(balls.size()) * steps / med;
         const double bond_steps = double(probe.bonds.size()) * steps / med;
-        if (threads == 1) base = med;
-        std::printf("threads=%d  median %.3f s  %.2f us/step  %.2f M ball-steps/s  %.2f M "
-                    "bond-steps/s  (%.2f M bond-steps/s per core)  speed-up %.2fx\n",
-                    threads, med, 1e6 * med / steps, ball_steps / 1e6, bond_steps / 1e6,
-                    bond_steps / 1e6 / threads, base / med);
+        if (threads == 1 && check) base = med;
+        std::printf("threads=%d%s  median %.3f s  %.2f us/step  %.2f M ball-steps/s  %.2f M "
+                    "bond-steps/s  (%.2f M bond-steps/s per core)  %s %.3fx\n",
+                    threads, check ? "" : " (no instability check)", med, 1e6 * med / steps,
+                    ball_steps / 1e6, bond_steps / 1e6, bond_steps / 1e6 / threads,
+                    check ? "speed-up" : "time ratio to the checked run", check ? base / med : med / base);
         double total = 0;
         for (double s : stages.seconds) total += s;
         std::printf("  stages:");

@@ -16,7 +16,9 @@ cmake --build build/fuzz -j2
 # The suppression names H5F_open, which only a full stack shows: HDF5 is built without frame
 # pointers, so the fast unwinder stops inside it.
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
-export ASAN_OPTIONS="fast_unwind_on_malloc=0"
+# allocator_may_return_null: a corrupted size can make HDF5 ask malloc for terabytes; glibc
+# then returns NULL, which HDF5 checks (a clean error), and ASan must do the same.
+export ASAN_OPTIONS="fast_unwind_on_malloc=0:allocator_may_return_null=1"
 # Every crash found so far, first: each must now run clean.
 for f in tests/fuzz/regressions/*; do
     case "$(basename "$f")" in case-*) t=case ;; history-*) t=history ;; *) continue ;; esac

@@ -166,6 +166,8 @@ private:
     void gather_forces();
     void compute_wall_forces();
     void integrate();
+    template <bool kTrackEnergy>
+    void integrate_impl();
 
     double dt_ = 0.0, critical_dt_ = 0.0;
     double skin_ = 0.0;

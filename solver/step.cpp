@@ -254,6 +254,13 @@ void Simulation::gather_forces() {
 }
 
 void Simulation::integrate() {
+    // Two loops, so that a run without the instability check pays nothing for it.
+    if (params.detect_instability) integrate_impl<true>();
+    else integrate_impl<false>();
+}
+
+template <bool kTrackEnergy>
+void Simulation::integrate_impl() {
     const double dt = dt_;
     const double alpha = params.damping;
     const int n = balls.size();
@@ -280,19 +287,20 @@ void Simulation::integrate() {
             }
         }
         balls.x.col(b) += balls.v.col(b) * dt;
-        ke_max = std::max(ke_max, balls.mass[b] * balls.v.col(b).squaredNorm() +
-                                      balls.inertia[b] * balls.w.col(b).squaredNorm());
+        if constexpr (kTrackEnergy)
+            ke_max = std::max(ke_max, balls.mass[b] * balls.v.col(b).squaredNorm() +
+                                          balls.inertia[b] * balls.w.col(b).squaredNorm());
         const double move2 = (balls.x.col(b) - x_at_rebuild_.col(b)).squaredNorm();
         finite = finite && std::isfinite(move2);
         max_move2 = std::max(max_move2, move2);
     }
     max_ball_move2_ = max_move2;
     finite_ = finite;
-    ke_max *= 0.5;
-    growth_streak_ = (params.detect_instability && ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_)
-                         ? growth_streak_ + 1
-                         : 0;
-    ke_max_ = ke_max;
+    if constexpr (kTrackEnergy) {
+        ke_max *= 0.5;
+        growth_streak_ = (ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_) ? growth_streak_ + 1 : 0;
+        ke_max_ = ke_max;
+    }
     for (Wall& w : walls) w.displacement += w.def.velocity * dt;
 }
 

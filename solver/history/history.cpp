@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 namespace fragkit {
@@ -28,6 +29,20 @@ private:
     herr_t (*close_)(hid_t);
 };
 
+// FNV-1a, 64 bits: each dataset's bytes, stored beside it so that a flipped bit in the data
+// (which HDF5 itself does not checksum) is reported instead of read as a wrong number.
+std::uint64_t fnv1a(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::size_t k = 0; k < n; ++k) {
+        h ^= p[k];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+constexpr const char* kChecksum = "fnv1a64";
+
 // ---- writing -------------------------------------------------------------------------------
 
 struct Writer {
@@ -48,6 +63,10 @@ struct Writer {
         for (hsize_t d : dims) count *= d;
         if (count > 0 && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
             fail(std::string("dataset ") + name);
+        const unsigned long long sum = fnv1a(data, count * H5Tget_size(type));
+        Handle one(H5Screate(H5S_SCALAR), H5Sclose);
+        Handle a(H5Acreate2(set, kChecksum, H5T_NATIVE_ULLONG, one, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+        if (!a.ok() || H5Awrite(a, H5T_NATIVE_ULLONG, &sum) < 0) fail(std::string("checksum of ") + name);
     }
     template <class T>
     void column(hid_t loc, const char* name, hid_t type, const std::vector<T>& v) const {
@@ -111,7 +130,14 @@ void write_material(const Writer& w, hid_t g, const History& h) {
 
 void write_file(const History& h, const std::string& path) {
     Writer w{path};
-    Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    // Format 1.8 and later: superblock version 2 and version 2 object headers, whose metadata
+    // HDF5 checksums and verifies on reading, so a corrupted header is an error instead of
+    // being parsed (HDF5 1.10.8 overflows buffers on some corrupted version 0/1 headers:
+    // found by tests/fuzz/fuzz_history).
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    if (!fapl.ok() || H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0)
+        w.fail("cannot set the HDF5 format version");
+    Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
     if (!file.ok()) w.fail("cannot create the file");
     w.attr_str(file, "format", "fragkit-history");
     w.attr_int(file, "format_version", kHistoryFormatVersion);
@@ -264,6 +290,7 @@ void write_file(const History& h, const std::string& path) {
 
 struct Reader {
     std::string path;
+    std::uintmax_t file_size = 0;
 
     [[noreturn]] void fail(const std::string& what) const { throw HistoryError(path + ": " + what); }
 
@@ -296,9 +323,20 @@ struct Reader {
                      std::to_string(expect[k]));
             count *= d[k];
         }
+        // Uncompressed data cannot be larger than its file: a bigger shape is corruption
+        // (and would otherwise be an allocation of any size).
+        if (count > file_size / sizeof(T) + 1)
+            fail(std::string("dataset '") + name + "' claims more data than the file holds (corrupted)");
         std::vector<T> out(count);
         if (count > 0 && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             fail(std::string("dataset '") + name + "' is corrupted (read failed)");
+        if (!has_attr(set, kChecksum)) fail(std::string("dataset '") + name + "' has no checksum");
+        Handle a(H5Aopen(set, kChecksum, H5P_DEFAULT), H5Aclose);
+        unsigned long long stored = 0;
+        if (!a.ok() || H5Aread(a, H5T_NATIVE_ULLONG, &stored) < 0)
+            fail(std::string("dataset '") + name + "': unreadable checksum");
+        if (stored != fnv1a(out.data(), out.size() * sizeof(T)))
+            fail(std::string("dataset '") + name + "' is corrupted (its checksum does not match its data)");
         return out;
     }
 
@@ -388,6 +426,21 @@ History read_history(const std::string& path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     Reader r{path};
     if (!std::filesystem::exists(path)) r.fail("no such file");
+    std::error_code size_error;
+    r.file_size = std::filesystem::file_size(path, size_error);
+    {
+        // Before HDF5 parses anything: fragkit writes the superblock at the start, version 2
+        // or later, whose metadata carries checksums (write_file). Older layouts are refused
+        // here, since HDF5 1.10.8 can overflow its buffers on corrupted ones.
+        char head[9] = {};
+        std::ifstream in(path, std::ios::binary);
+        in.read(head, sizeof head);
+        if (in && std::memcmp(head, "\x89HDF\r\n\x1a\n", 8) == 0 && static_cast<unsigned char>(head[8]) < 2)
+            r.fail("an HDF5 file without metadata checksums (superblock version " +
+                   std::to_string(static_cast<int>(head[8])) +
+                   "): not a fragkit history of format " + std::to_string(kHistoryFormatVersion) +
+                   " (histories written by fragkit 0.1 are format 1: re-run their case)");
+    }
     if (H5Fis_hdf5(path.c_str()) <= 0)
         r.fail("not an HDF5 file (or truncated): not a fragkit history");
     Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);

@@ -19,8 +19,9 @@
 
 namespace fragkit {
 
-inline constexpr int kHistoryFormatVersion = 1;
-inline constexpr const char* kFragkitVersion = "0.1.0";
+/// 2: checksummed HDF5 metadata (superblock 2+) and an FNV-1a checksum on every dataset.
+inline constexpr int kHistoryFormatVersion = 2;
+inline constexpr const char* kFragkitVersion = "0.2.0";
 
 /// A history that cannot be read: names the file and what is wrong.
 class HistoryError : public std::runtime_error {

@@ -5,6 +5,7 @@
 #include "test_paths.h"
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -141,12 +142,41 @@ TEST(History, WrongFormatVersionAndForeignHdf5) {
         H5Aclose(a);
         H5Fclose(f);
     }
-    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads version 1"),
+    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads version 2"),
               std::string::npos)
         << read_error(path);
     const std::string foreign = temp_path("foreign.h5");
     H5Fclose(H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     EXPECT_NE(read_error(foreign).find("not a fragkit history"), std::string::npos);
+}
+
+TEST(History, AFlippedBitInTheDataIsReportedNotRead) {
+    // HDF5 checksums its metadata but not the data: each dataset carries its own FNV-1a sum.
+    const std::string path = temp_path("flipped.h5");
+    History h = planted_history();
+    write_history(h, path);
+    {
+        const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        const hid_t d = H5Dopen2(f, "balls/radius", H5P_DEFAULT);
+        h.radius[2] = std::nextafter(h.radius[2], 1.0);  // one ulp: the smallest possible damage
+        H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.radius.data());
+        H5Dclose(d);
+        H5Fclose(f);
+    }
+    EXPECT_NE(read_error(path).find("dataset 'radius' is corrupted (its checksum does not match its data)"),
+              std::string::npos)
+        << read_error(path);
+}
+
+TEST(History, FormatOneAndForeignLayoutsAreRefusedBeforeParsing) {
+    // An HDF5 file with the default (version 0) superblock: no metadata checksums.
+    const std::string path = temp_path("old_layout.h5");
+    H5Fclose(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+    const std::string e = read_error(path);
+    EXPECT_NE(e.find("an HDF5 file without metadata checksums (superblock version 0): not a fragkit "
+                     "history of format 2"),
+              std::string::npos)
+        << e;
 }
 
 TEST(History, MissingDatasetIsNamed) {
