@@ -225,129 +225,152 @@ std::string step_error(std::uint32_t status) {
            "the automatic step)";
 }
 
-}  // namespace
-
-RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
-    const auto t0 = Clock::now();
-    auto stage = [&](const char* s) {
-        if (opt.on_stage) opt.on_stage(s);
-    };
-    RunSummary sum;
-    sum.case_name = c.name;
-    std::unique_ptr<Simulation> simp;
+// Where the loading loop starts from: a fresh specimen, or a checkpoint.
+struct RunStart {
+    std::unique_ptr<Simulation> sim;
     std::unique_ptr<HistoryWriter> writer;
     std::vector<WallRecord> records;
     LoopState loop;
     Snapshot peak_snapshot;
+    PackingReport packing;
     std::uint32_t settle_status = kStepOk;  // a settling problem stops the run at its first sample
-    const long every = opt.checkpoint_path.empty() ? 0 : c.output.checkpoint_every;
+};
 
-    if (opt.resume) {
-        stage("resuming from the checkpoint");
-        StateReader r(opt.checkpoint_path);
-        if (r.str() != c.text)
-            throw InputError(c.path + ": the case file (or a base it names) changed since the run "
-                                      "started; resume needs the very same case");
-        sum.packing = r.pod<PackingReport>();
-        loop = r.pod<LoopState>();
-        if (loop.have_peak) peak_snapshot = load_snapshot(r);
-        std::vector<WallDef> defs(r.pod<std::uint64_t>());
-        if (defs.size() > 1000) r.fail("an impossible wall count");
-        for (WallDef& d : defs) d = load_wall_def(r);
-        History h = read_history(opt.history_path);
-        if (h.series.size() < loop.series || h.events.size() < loop.events ||
-            h.snapshots.size() < loop.snapshots)
-            throw CheckpointError(opt.checkpoint_path + ": the history " + opt.history_path +
-                                  " holds less than the checkpoint (it is not this run's)");
-        // Rows after the checkpoint (a later flush, the end snapshot of an interrupted run)
-        // are rewritten by the resumed steps exactly as the first run wrote them.
-        h.series.resize(loop.series);
-        h.events.resize(loop.events);
-        h.snapshots.resize(loop.snapshots);
-        std::vector<Vec3> centres;
-        std::vector<double> radii;
-        for (int b = 0; b < h.balls(); ++b) centres.push_back(h.x0.col(b)), radii.push_back(h.radius[b]);
-        // The installed pairs, with zero forces: load_state then sets every array.
-        Bonds bonds;
-        const int nb = h.bonds();
-        bonds.i = h.bond_i;
-        bonds.j = h.bond_j;
-        bonds.fn.assign(nb, 0.0);
-        bonds.mt.assign(nb, 0.0);
-        bonds.state.assign(nb, BondState::Intact);
-        bonds.contact_fn.assign(nb, 0.0);
-        bonds.fs.setZero(3, nb);
-        bonds.mb.setZero(3, nb);
-        bonds.contact_fs.setZero(3, nb);
-        Material m = c.material;
-        m.wall_contact.friction = c.walls.front().friction;
-        simp = std::make_unique<Simulation>(Particles::make(centres, radii, c.packing.density),
-                                            std::move(bonds), defs, m, solver_params(c));
-        simp->load_state(r);
-        if (!r.at_end()) r.fail("unread data at the end");
-        records = h.walls;
-        writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
-    } else {
-        stage("packing");
-        Packing packing = grain_packing(c);
-        sum.packing = packing.report;
-        Particles balls = Particles::make(packing.centres, packing.radii, c.packing.density);
+// mission.md's procedure: pack, bond, settle, place the walls, write the start snapshot.
+RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
+                     const std::function<void(const char*)>& stage) {
+    RunStart st;
+    stage("packing");
+    Packing packing = grain_packing(c);
+    st.packing = packing.report;
+    Particles balls = Particles::make(packing.centres, packing.radii, c.packing.density);
 
-        stage("bonding and settling");
-        // Bonds on every pair within the installation gap, with zero force; the vessel is gone
-        // and contact histories start from zero (the study's reset), then the grain settles.
-        Bonds bonds = install_bonds(balls, c.installation_gap);
-        simp = std::make_unique<Simulation>(std::move(balls), std::move(bonds), std::vector<WallDef>{},
-                                            c.material, solver_params(c));
-        Simulation& sim = *simp;
-        if (c.run.dt > 0 && c.run.dt > sim.critical_dt()) {
-            char msg[256];
-            std::snprintf(msg, sizeof msg,
-                          ": key 'run.dt': %.4g s is above this specimen's stability estimate "
-                          "%.4g s; lower it, or leave it 0 for %.2g x the estimate",
-                          c.run.dt, sim.critical_dt(), c.run.safety_factor);
-            throw InputError((c.run.dt_location.empty() ? c.path : c.run.dt_location) + msg);
-        }
-        settle_status = sim.advance(c.run.settle_steps);
-        sim.balls.v.setZero();
-        sim.balls.w.setZero();
-
-        // Loading walls, touching the settled grain.
-        for (std::size_t k = 0; k < c.walls.size(); ++k) {
-            WallDef d = place_wall(c.walls[k], sim.balls, static_cast<int>(k));
-            WallRecord r{d.name, to_string(c.walls[k].kind), c.walls[k].angle_deg, d.normal, d.point,
-                         d.radius, d.velocity};
-            records.push_back(r);
-            sim.walls.push_back(Wall{d});
-        }
-        // Per-wall friction: each wall may set its own; the solver has one wall law, so a case
-        // with mixed frictions uses the first wall's (all study cases use one value).
-        sim.material.wall_contact.friction = c.walls.front().friction;
-        // Steps and times count on from bond installation, so any bond that broke while
-        // settling keeps its event; loading starts at the "start" snapshot.
-        sim.refresh();
-
-        History h;
-        h.case_name = c.name;
-        h.case_text = c.text;
-        h.seed = c.packing.seed;
-        h.top_wall = c.top_wall();
-        h.material = sim.material;
-        h.installation_gap = c.installation_gap;
-        h.damping = c.damping;
-        h.walls = records;
-        for (const MeasureSphere& m : c.measures) h.measures.push_back({m.name, m.centre, m.radius});
-        h.radius = sim.balls.radius;
-        h.mass = sim.balls.mass;
-        h.x0 = sim.balls.x;
-        h.bond_i = sim.bonds.i;
-        h.bond_j = sim.bonds.j;
-        writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
-        writer->history().snapshots.push_back(take_snapshot(sim, "start", writer->history().top_wall));
-        writer->flush();
-        loop.next_snap = c.output.snapshot_every_travel;
-        loop.next_checkpoint = sim.step + every;
+    stage("bonding and settling");
+    // Bonds on every pair within the installation gap, with zero force; the vessel is gone
+    // and contact histories start from zero (the study's reset), then the grain settles.
+    Bonds bonds = install_bonds(balls, c.installation_gap);
+    st.sim = std::make_unique<Simulation>(std::move(balls), std::move(bonds), std::vector<WallDef>{},
+                                          c.material, solver_params(c));
+    Simulation& sim = *st.sim;
+    if (c.run.dt > 0 && c.run.dt > sim.critical_dt()) {
+        char msg[256];
+        std::snprintf(msg, sizeof msg,
+                      ": key 'run.dt': %.4g s is above this specimen's stability estimate "
+                      "%.4g s; lower it, or leave it 0 for %.2g x the estimate",
+                      c.run.dt, sim.critical_dt(), c.run.safety_factor);
+        throw InputError((c.run.dt_location.empty() ? c.path : c.run.dt_location) + msg);
     }
+    st.settle_status = sim.advance(c.run.settle_steps);
+    sim.balls.v.setZero();
+    sim.balls.w.setZero();
+
+    // Loading walls, touching the settled grain.
+    for (std::size_t k = 0; k < c.walls.size(); ++k) {
+        WallDef d = place_wall(c.walls[k], sim.balls, static_cast<int>(k));
+        st.records.push_back(WallRecord{d.name, to_string(c.walls[k].kind), c.walls[k].angle_deg,
+                                        d.normal, d.point, d.radius, d.velocity});
+        sim.walls.push_back(Wall{d});
+    }
+    // Per-wall friction: each wall may set its own; the solver has one wall law, so a case
+    // with mixed frictions uses the first wall's (all study cases use one value).
+    sim.material.wall_contact.friction = c.walls.front().friction;
+    // Steps and times count on from bond installation, so any bond that broke while
+    // settling keeps its event; loading starts at the "start" snapshot.
+    sim.refresh();
+
+    History h;
+    h.case_name = c.name;
+    h.case_text = c.text;
+    h.seed = c.packing.seed;
+    h.top_wall = c.top_wall();
+    h.material = sim.material;
+    h.installation_gap = c.installation_gap;
+    h.damping = c.damping;
+    h.walls = st.records;
+    for (const MeasureSphere& m : c.measures) h.measures.push_back({m.name, m.centre, m.radius});
+    h.radius = sim.balls.radius;
+    h.mass = sim.balls.mass;
+    h.x0 = sim.balls.x;
+    h.bond_i = sim.bonds.i;
+    h.bond_j = sim.bonds.j;
+    st.writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
+    st.writer->history().snapshots.push_back(take_snapshot(sim, "start", st.writer->history().top_wall));
+    st.writer->flush();
+    st.loop.next_snap = c.output.snapshot_every_travel;
+    st.loop.next_checkpoint = sim.step + every;
+    return st;
+}
+
+// The checkpoint's state, and the history cut back to what the checkpoint holds.
+RunStart resume_from_checkpoint(const CaseSpec& c, const RunOptions& opt,
+                                const std::function<void(const char*)>& stage) {
+    RunStart st;
+    stage("resuming from the checkpoint");
+    StateReader r(opt.checkpoint_path);
+    if (r.str() != c.text)
+        throw InputError(c.path + ": the case file (or a base it names) changed since the run "
+                                  "started; resume needs the very same case");
+    st.packing = r.pod<PackingReport>();
+    st.loop = r.pod<LoopState>();
+    if (st.loop.have_peak) st.peak_snapshot = load_snapshot(r);
+    std::vector<WallDef> defs(r.pod<std::uint64_t>());
+    if (defs.size() > 1000) r.fail("an impossible wall count");
+    for (WallDef& d : defs) d = load_wall_def(r);
+    History h = read_history(opt.history_path);
+    const LoopState& loop = st.loop;
+    if (h.series.size() < loop.series || h.events.size() < loop.events ||
+        h.snapshots.size() < loop.snapshots)
+        throw CheckpointError(opt.checkpoint_path + ": the history " + opt.history_path +
+                              " holds less than the checkpoint (it is not this run's)");
+    // Rows after the checkpoint (a later flush, the end snapshot of an interrupted run) are
+    // rewritten by the resumed steps exactly as the first run wrote them.
+    h.series.resize(loop.series);
+    h.events.resize(loop.events);
+    h.snapshots.resize(loop.snapshots);
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    for (int b = 0; b < h.balls(); ++b) centres.push_back(h.x0.col(b)), radii.push_back(h.radius[b]);
+    // The installed pairs, with zero forces: load_state then sets every array.
+    Bonds bonds;
+    const int nb = h.bonds();
+    bonds.i = h.bond_i;
+    bonds.j = h.bond_j;
+    bonds.fn.assign(nb, 0.0);
+    bonds.mt.assign(nb, 0.0);
+    bonds.state.assign(nb, BondState::Intact);
+    bonds.contact_fn.assign(nb, 0.0);
+    bonds.fs.setZero(3, nb);
+    bonds.mb.setZero(3, nb);
+    bonds.contact_fs.setZero(3, nb);
+    Material m = c.material;
+    m.wall_contact.friction = c.walls.front().friction;
+    st.sim = std::make_unique<Simulation>(Particles::make(centres, radii, c.packing.density),
+                                          std::move(bonds), defs, m, solver_params(c));
+    st.sim->load_state(r);
+    if (!r.at_end()) r.fail("unread data at the end");
+    st.records = h.walls;
+    st.writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
+    return st;
+}
+
+}  // namespace
+
+RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
+    const auto t0 = Clock::now();
+    const std::function<void(const char*)> stage = [&](const char* s) {
+        if (opt.on_stage) opt.on_stage(s);
+    };
+    RunSummary sum;
+    sum.case_name = c.name;
+    const long every = opt.checkpoint_path.empty() ? 0 : c.output.checkpoint_every;
+    RunStart st = opt.resume ? resume_from_checkpoint(c, opt, stage) : start_fresh(c, opt, every, stage);
+    std::unique_ptr<Simulation>& simp = st.sim;
+    std::unique_ptr<HistoryWriter>& writer = st.writer;
+    const std::vector<WallRecord>& records = st.records;
+    LoopState& loop = st.loop;
+    Snapshot& peak_snapshot = st.peak_snapshot;
+    std::uint32_t& settle_status = st.settle_status;
+    sum.packing = st.packing;
     Simulation& sim = *simp;
     History& hist = writer->history();
     sum.balls = sim.balls.size();
