@@ -188,11 +188,24 @@ void study_command(const StudyArgs& a) {
         Job& j = jobs[k];
         j.dir = out / "cases" / j.spec.name;
         if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
-            ++skipped;
+            // Finished only if its history reads whole: a damaged file, or one of an older
+            // format, is run again rather than reported as a result.
+            std::string why;
+            try {
+                const History old = read_history((j.dir / "run.h5").string());
+                if (!old.snapshot("end")) why = "it has no end snapshot";
+            } catch (const HistoryError& e) {
+                why = e.what();
+            }
             std::lock_guard<std::mutex> lock(io);
-            std::fprintf(stderr, "fragkit study: [%d/%d] %s already finished, skipped\n",
-                         ++done, total, j.spec.name.c_str());
-            return;
+            if (why.empty()) {
+                ++skipped;
+                std::fprintf(stderr, "fragkit study: [%d/%d] %s already finished, skipped\n",
+                             ++done, total, j.spec.name.c_str());
+                return;
+            }
+            std::fprintf(stderr, "fragkit study: %s: running it again: %s\n", j.spec.name.c_str(),
+                         why.c_str());
         }
         fs::create_directories(j.dir);
         RunOptions opt;

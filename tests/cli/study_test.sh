@@ -53,6 +53,14 @@ $PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped'
 [ "$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")" = "$before" ]
 grep -q "already finished, skipped" "$T/second.err"
 echo "ok: the second run resumed and did no work"
+# A damaged history is not a finished case: the next run redoes that case alone.
+head -c 5000 "$T/report/cases/diametral_plate/run.h5" > "$T/cut.h5"
+mv "$T/cut.h5" "$T/report/cases/diametral_plate/run.h5"
+"$F" study "$T/cases" -o "$T/report" --json > "$T/third.json" 2> "$T/third.err"
+$PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']==2 and j['failed']==0, j"
+grep -q "diametral_plate: running it again" "$T/third.err"
+"$F" fragments "$T/report/cases/diametral_plate/run.h5" > /dev/null
+echo "ok: a damaged history is run again"
 # Several packings per case: mean and spread, and a Weibull fit of the peaks.
 mkdir "$T/one" && cp "$T/cases/diametral_plate.toml" "$T/one/"
 "$F" study "$T/one" -o "$T/seeds" --seeds 3 --json > "$T/seeds.json" 2> /dev/null
@@ -66,4 +74,4 @@ assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png"))
 assert "&plusmn;" in open(os.path.join(sys.argv[2], "index.html")).read()
 PY
 echo "ok: three seeds give a Weibull fit"
-echo "study: 3 passed, 0 failed"
+echo "study: 4 passed, 0 failed"
