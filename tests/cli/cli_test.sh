@@ -122,27 +122,9 @@ check "import lammps: the planted split classifies as diametral"
 
 # Faults: SIGTERM stops cleanly (exit 143, a complete history); SIGKILL leaves a readable
 # history, and --resume then gives bitwise the history of an uninterrupted run.
-cat > "$T/slow.toml" <<'TOML'
-name = "slow"
-[grain]
-diameter = 0.02
-height = 0.012
-ball_diameter = 0.003
-[[walls]]
-kind = "plate"
-angle_deg = 90
-speed = 0.002
-[[walls]]
-kind = "plate"
-angle_deg = 270
-speed = 0.002
-[run]
-max_travel = 0.0015
-settle_steps = 500
-[output]
-checkpoint_every = 1000
-snapshot_every_travel = 0.0002
-TOML
+# The small case at a fifth of the speed (runs for seconds), checkpointing every 1000 steps.
+sed 's/^name = "small"/name = "slow"/; s/^speed = 0.01$/speed = 0.002/' "$T/small.toml" > "$T/slow.toml"
+printf '[output]\ncheckpoint_every = 1000\nsnapshot_every_travel = 0.0002\n' >> "$T/slow.toml"
 SAME="$PY $(dirname "$0")/same_history.py"
 "$F" run "$T/slow.toml" -o "$T/whole" --threads 1 > /dev/null 2>&1
 [ ! -e "$T/whole/checkpoint.bin" ]   # a finished run leaves no checkpoint
