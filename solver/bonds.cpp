@@ -44,13 +44,12 @@ void Bonds::clear_forces(int b) {
     mb.col(b).setZero();
 }
 
-Bonds install_bonds(const Particles& balls, double max_gap) {
-    std::vector<std::pair<int, int>> pairs;
-    find_pairs(balls, max_gap, pairs);
+Bonds make_bonds(std::vector<int> i, std::vector<int> j) {
+    FRAGKIT_ASSERT(i.size() == j.size());
     Bonds bonds;
-    const int n = static_cast<int>(pairs.size());
-    bonds.i.resize(n);
-    bonds.j.resize(n);
+    const int n = static_cast<int>(i.size());
+    bonds.i = std::move(i);
+    bonds.j = std::move(j);
     bonds.fn.assign(n, 0.0);
     bonds.mt.assign(n, 0.0);
     bonds.state.assign(n, BondState::Intact);
@@ -58,11 +57,15 @@ Bonds install_bonds(const Particles& balls, double max_gap) {
     bonds.mb.setZero(3, n);
     bonds.contact_fn.assign(n, 0.0);
     bonds.contact_fs.setZero(3, n);
-    for (int k = 0; k < n; ++k) {
-        bonds.i[k] = pairs[k].first;
-        bonds.j[k] = pairs[k].second;
-    }
     return bonds;
+}
+
+Bonds install_bonds(const Particles& balls, double max_gap) {
+    std::vector<std::pair<int, int>> pairs;
+    find_pairs(balls, max_gap, pairs);
+    std::vector<int> i(pairs.size()), j(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k) i[k] = pairs[k].first, j[k] = pairs[k].second;
+    return make_bonds(std::move(i), std::move(j));
 }
 
 }  // namespace fragkit

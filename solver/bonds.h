@@ -41,6 +41,9 @@ struct Bonds {
     void clear_forces(int b);
 };
 
+/// Intact bonds with zero forces on the pairs (i[k], j[k]), each i < j, sorted by (i, j).
+Bonds make_bonds(std::vector<int> i, std::vector<int> j);
+
 /// Install a bond on every ball-ball pair whose surface gap is at most `max_gap` [m]
 /// (physics.md: g <= g_install). Existing bonds are replaced. Pairs come out sorted.
 Bonds install_bonds(const Particles& balls, double max_gap);

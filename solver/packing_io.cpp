@@ -8,6 +8,9 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "neighbors.h"
+#include "particles.h"
+
 namespace fragkit {
 namespace {
 
@@ -52,7 +55,8 @@ void add_ball(BallList& out, const std::string& where, const Vec3& source, doubl
 bool is_integer(double v) { return std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9e15; }
 
 // Duplicate ids and duplicate balls (centres nearer than half the smaller radius: no packing
-// overlaps that much, a line pasted twice does), found with a hash grid in linear time.
+// overlaps that much, a line pasted twice does), among the overlapping pairs the solver's
+// cell-grid search finds in linear time.
 void check_balls(const BallList& b, const std::string& path) {
     if (!b.ids.empty()) {
         std::unordered_map<long, int> seen;
@@ -63,32 +67,13 @@ void check_balls(const BallList& b, const std::string& path) {
                                  " is already used on line " + std::to_string(it->second));
         }
     }
-    const double cell = *std::max_element(b.radii.begin(), b.radii.end());
-    auto key = [cell](const Vec3& x, int dx, int dy, int dz) {
-        const auto c = [cell](double v, int o) {
-            return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + o) &
-                   0x1fffff;
-        };
-        return (c(x.x(), dx) << 42) | (c(x.y(), dy) << 21) | c(x.z(), dz);
-    };
-    std::unordered_multimap<std::uint64_t, int> grid;
-    grid.reserve(b.centres.size());
-    for (std::size_t k = 0; k < b.centres.size(); ++k) {
-        const Vec3& x = b.centres[k];
-        for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dz = -1; dz <= 1; ++dz) {
-                    const auto range = grid.equal_range(key(x, dx, dy, dz));
-                    for (auto it = range.first; it != range.second; ++it) {
-                        const int j = it->second;
-                        const double limit = 0.5 * std::min(b.radii[k], b.radii[j]);
-                        if ((b.centres[j] - x).squaredNorm() < limit * limit)
-                            throw InputError(at(path, b.lines[k]) + "this ball duplicates the ball on line " +
-                                             std::to_string(b.lines[j]) +
-                                             " (centres nearer than half the smaller radius)");
-                    }
-                }
-        grid.emplace(key(x, 0, 0, 0), static_cast<int>(k));
+    std::vector<std::pair<int, int>> touching;
+    find_pairs(Particles::make(b.centres, b.radii, 1.0), 0.0, touching);
+    for (const auto& [i, j] : touching) {
+        const double limit = 0.5 * std::min(b.radii[i], b.radii[j]);
+        if ((b.centres[j] - b.centres[i]).squaredNorm() < limit * limit)
+            throw InputError(at(path, b.lines[j]) + "this ball duplicates the ball on line " +
+                             std::to_string(b.lines[i]) + " (centres nearer than half the smaller radius)");
     }
 }
 

@@ -331,17 +331,7 @@ RunStart resume_from_checkpoint(const CaseSpec& c, const RunOptions& opt,
     std::vector<double> radii;
     for (int b = 0; b < h.balls(); ++b) centres.push_back(h.x0.col(b)), radii.push_back(h.radius[b]);
     // The installed pairs, with zero forces: load_state then sets every array.
-    Bonds bonds;
-    const int nb = h.bonds();
-    bonds.i = h.bond_i;
-    bonds.j = h.bond_j;
-    bonds.fn.assign(nb, 0.0);
-    bonds.mt.assign(nb, 0.0);
-    bonds.state.assign(nb, BondState::Intact);
-    bonds.contact_fn.assign(nb, 0.0);
-    bonds.fs.setZero(3, nb);
-    bonds.mb.setZero(3, nb);
-    bonds.contact_fs.setZero(3, nb);
+    Bonds bonds = make_bonds(h.bond_i, h.bond_j);
     Material m = c.material;
     m.wall_contact.friction = c.walls.front().friction;
     st.sim = std::make_unique<Simulation>(Particles::make(centres, radii, c.packing.density),
