@@ -134,8 +134,12 @@ int main(int argc, char** argv) {
             for (int s = 0; s < StageTimes::kCount; ++s)
                 stages.seconds[s] += sim.stage_times().seconds[s] - before.seconds[s];
             if (r == repeats - 1)
-                std::printf("  [%d threads] after run: %zu broken bonds, %d rebuilds\n", threads,
-                            sim.events.size(), sim.neighbour_rebuilds());
+                // The hash shows the thread counts agree bit for bit (and lets a kernel rewrite
+                // be checked against the old one: same steps, same hash).
+                std::printf("  [%d threads] after run: %zu broken bonds, %d rebuilds, state hash "
+                            "%016llx\n",
+                            threads, sim.events.size(), sim.neighbour_rebuilds(),
+                            static_cast<unsigned long long>(sim.state_hash()));
         }
         std::sort(secs.begin(), secs.end());
         const double med = secs[secs.size() / 2];

@@ -14,18 +14,20 @@ namespace fragkit {
 
 void Incidence::build(int n_balls, const std::vector<int>& i, const std::vector<int>& j) {
     const int np = static_cast<int>(i.size());
-    start.assign(n_balls + 1, 0);
+    start_i.assign(n_balls + 1, 0);
+    start_j.assign(n_balls + 1, 0);
     for (int p = 0; p < np; ++p) {
-        ++start[i[p] + 1];
-        ++start[j[p] + 1];
+        FRAGKIT_ASSERT(i[p] < j[p] && (p == 0 || i[p - 1] <= i[p]));
+        ++start_i[i[p] + 1];
+        ++start_j[j[p] + 1];
     }
-    for (int b = 0; b < n_balls; ++b) start[b + 1] += start[b];
-    entry.resize(start[n_balls]);
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int p = 0; p < np; ++p) {  // pair order, so each ball's list is sorted by pair
-        entry[fill[i[p]]++] = 2 * p;
-        entry[fill[j[p]]++] = 2 * p + 1;
+    for (int b = 0; b < n_balls; ++b) {
+        start_i[b + 1] += start_i[b];
+        start_j[b + 1] += start_j[b];
     }
+    as_j.resize(np);
+    std::vector<int> fill(start_j.begin(), start_j.end() - 1);
+    for (int p = 0; p < np; ++p) as_j[fill[j[p]]++] = p;  // pair order within each ball
 }
 
 Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> wall_defs,

@@ -88,10 +88,13 @@ struct PairLoad {
     Vec3 t_j;  ///< torque on ball j [N m]
 };
 
-/// Compressed incidence lists: for each ball, the pairs it belongs to (entry = 2*pair + side,
-/// side 0 = ball i, 1 = ball j).
+/// For each ball, the pairs it belongs to, in pair order. The pairs are sorted by (i, j), so
+/// those where ball b is i are one run of indices [start_i[b], start_i[b + 1]), and every pair
+/// where b is j has a smaller i and so comes before that run: b's pairs in order are the list
+/// as_j[start_j[b] .. start_j[b + 1]) followed by the run. The gather then needs no per-entry
+/// test of which side a ball is on (a mispredicted branch per ball and list).
 struct Incidence {
-    std::vector<int> start, entry;
+    std::vector<int> start_i, start_j, as_j;
     void build(int n_balls, const std::vector<int>& i, const std::vector<int>& j);
 };
 

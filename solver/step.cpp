@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "bond_lanes.h"
 #include "pair_geometry.h"
 #include "simulation.h"
 
@@ -69,81 +70,105 @@ std::uint32_t Simulation::step_once() {
 }
 
 void Simulation::compute_bond_forces() {
-    const double dt = dt_;
+    static_assert(sizeof(PairLoad) == 9 * sizeof(double), "PairLoad is written as nine doubles");
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
     const double tan_phi = std::tan(bp.friction_angle);
+    const BondLaneConstants constants{dt_, cp.friction, bp.tensile_strength, bp.cohesion, tan_phi};
     const int nb = bonds.size();
+    const int blocks = (nb + BondLanes::kWidth - 1) / BondLanes::kWidth;
+    // Equal balls (every packing fragkit makes): one section for all bonds, no radii staged.
+    const bool uniform = balls.size() > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
+    const double r0 = balls.size() > 0 ? balls.radius[0] : 0.0;
+    // Raw pointers: stores through doubles could otherwise alias the containers' own pointers,
+    // and the compiler would reload them for every bond.
+    const int* bi = bonds.i.data();
+    const int* bj = bonds.j.data();
+    const double* radius = balls.radius.data();
+    const double* x = balls.x.data();
+    const double* v = balls.v.data();
+    const double* w = balls.w.data();
+    double* fn = bonds.fn.data();
+    double* mt = bonds.mt.data();
+    double* fs = bonds.fs.data();
+    double* mb = bonds.mb.data();
+    double* cfn = bonds.contact_fn.data();
+    double* cfs = bonds.contact_fs.data();
+    const BondState* state = bonds.state.data();
+    PairLoad* load = bond_load_.data();
     std::vector<BondBreakEvent> broken;
 #pragma omp parallel if (nb > kParallelMin)
     {
-    // Section and stiffness depend only on the two radii: remember the last pair's, which in a
-    // packing of equal balls is every pair's (it saves three divisions a bond).
-    double memo_ri = -1.0, memo_rj = -1.0;
-    ParallelBond::Section sec{};
-    LinearContact::Stiffness lin{};
+    BondLanes lanes;
+    lanes.uniform = uniform;
+    if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
+    BondLaneSection mixed{};  // mixed radii: the last pair's section, often the next one's too
+    mixed.ri = mixed.rj = -1.0;
 #pragma omp for schedule(static)
-    for (int b = 0; b < nb; ++b) {
-        const int i = bonds.i[b], j = bonds.j[b];
-        const double ri = balls.radius[i], rj = balls.radius[j];
-        if (ri != memo_ri || rj != memo_rj) {
-            sec = ParallelBond::section(bp, std::min(ri, rj), ri + rj);
-            lin = LinearContact::stiffness(cp, std::min(ri, rj), ri + rj);
-            memo_ri = ri;
-            memo_rj = rj;
-        }
-        const bool intact = bonds.state[b] == BondState::Intact;
-        PairLoad& out = bond_load_[b];
-        if (!intact) {
-            // A broken bond's pair is an ordinary contact from now on; apart, it costs this.
-            const double reach = ri + rj;
-            if ((balls.x.col(j) - balls.x.col(i)).squaredNorm() > reach * reach) {
-                bonds.contact_fn[b] = 0.0;
-                bonds.contact_fs.col(b).setZero();
-                out = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-                continue;
+    for (int blk = 0; blk < blocks; ++blk) {
+        const int b0 = blk * BondLanes::kWidth;
+        lanes.count = std::min(BondLanes::kWidth, nb - b0);
+        // Stage the block lane by lane.
+        for (int k = 0; k < lanes.count; ++k) {
+            const int b = b0 + k, i = bi[b], j = bj[b];
+            for (int d = 0; d < 3; ++d) {
+                lanes.xi[d][k] = x[3 * i + d], lanes.xj[d][k] = x[3 * j + d];
+                lanes.vi[d][k] = v[3 * i + d], lanes.vj[d][k] = v[3 * j + d];
+                lanes.wi[d][k] = w[3 * i + d], lanes.wj[d][k] = w[3 * j + d];
+                lanes.cfs[d][k] = cfs[3 * b + d];
+                lanes.fs[d][k] = fs[3 * b + d];
+                lanes.mb[d][k] = mb[3 * b + d];
+            }
+            lanes.intact[k] = state[b] == BondState::Intact ? 1.0 : 0.0;
+            lanes.fn[k] = fn[b], lanes.mt[k] = mt[b];
+            if (!uniform) {
+                const double ri = radius[i], rj = radius[j];
+                if (ri != mixed.ri || rj != mixed.rj) mixed = make_lane_section(bp, cp, ri, rj);
+                lanes.ri[k] = ri, lanes.rj[k] = rj;
+                lanes.set_lane_section(k, mixed);
             }
         }
-        const PairGeometry g = ball_pair_geometry(balls.x.col(i), balls.x.col(j), balls.v.col(i),
-                                                  balls.v.col(j), balls.w.col(i), balls.w.col(j),
-                                                  ri, rj, dt);
-        const Vec3& n = g.k.n;
-        // Linear part (physics.md: total force on the pair = linear part + bond part).
-        Vec3 f_j = Vec3::Zero();
-        if (g.k.gap <= 0.0) {
-            Vec3 fs = bonds.contact_fs.col(b);
-            const LinearContact::Force lf = LinearContact::compute(g.k, lin, cp.friction, fs);
-            bonds.contact_fs.col(b) = fs;
-            bonds.contact_fn[b] = lf.fn;
-            f_j = lf.fn * n + fs;
-        } else {
-            bonds.contact_fn[b] = 0.0;
-            bonds.contact_fs.col(b).setZero();
+        const bool any_fails = compute_bond_lanes(lanes, constants);
+        // Write back the loads, the contact's state, and the bond's if it is intact.
+        for (int k = 0; k < lanes.count; ++k) {
+            const int b = b0 + k;
+            double* out = load[b].f_j.data();  // PairLoad is nine doubles: f_j, t_i, t_j
+            for (int d = 0; d < 3; ++d) {
+                out[d] = lanes.f[d][k];
+                out[3 + d] = lanes.ti[d][k];
+                out[6 + d] = lanes.tj[d][k];
+                cfs[3 * b + d] = lanes.cfs[d][k];
+            }
+            cfn[b] = lanes.cfn[k];
+            if (lanes.intact[k] == 0.0) continue;
+            fn[b] = lanes.fn[k];
+            mt[b] = lanes.mt[k];
+            for (int d = 0; d < 3; ++d) {
+                fs[3 * b + d] = lanes.fs[d][k];
+                mb[3 * b + d] = lanes.mb[d][k];
+            }
         }
-        Vec3 m_j = Vec3::Zero();
-        if (intact) {
-            ParallelBond::State st = bonds.load(b);
-            ParallelBond::update(g.k, sec, st);
-            const BondState mode = ParallelBond::check(st, sec, bp, tan_phi);
-            if (mode == BondState::Intact) {
-                bonds.store(b, st);
-                f_j += -st.fn * n + st.fs;
-                m_j = st.mt * n + st.mb;
-            } else {
-                // Gone for good: force, moments and stiffness vanish at once (physics.md).
-                const ParallelBond::Stress stress = ParallelBond::stress(st, sec, bp, tan_phi);
-                bonds.state[b] = mode;
-                bonds.clear_forces(b);
-                const BondBreakEvent e{step, time, b, i, j, mode, balls.x.col(i) + g.arm_i * n,
-                                       n, stress.sigma, stress.tau};
+        if (!any_fails) continue;
+        for (int k = 0; k < lanes.count; ++k) {
+            if (lanes.verdict[k] == 0.0) continue;
+            // Gone for good: force, moments and stiffness vanish at once (physics.md). The
+            // geometry is recomputed, bitwise what the lanes had (the balls have not moved).
+            const int b = b0 + k, i = bonds.i[b], j = bonds.j[b];
+            const double ri = balls.radius[i], rj = balls.radius[j];
+            const PairGeometry g =
+                ball_pair_geometry(balls.x.col(i), balls.x.col(j), balls.v.col(i), balls.v.col(j),
+                                   balls.w.col(i), balls.w.col(j), ri, rj, dt_);
+            const ParallelBond::Section sec = ParallelBond::section(bp, std::min(ri, rj), ri + rj);
+            const ParallelBond::Stress stress = ParallelBond::stress(bonds.load(b), sec, bp, tan_phi);
+            const BondState mode =
+                lanes.verdict[k] == 1.0 ? BondState::BrokenTensile : BondState::BrokenShear;
+            bonds.state[b] = mode;
+            bonds.clear_forces(b);
+            const BondBreakEvent e{step, time, b, i, j, mode, balls.x.col(i) + g.arm_i * g.k.n,
+                                   g.k.n, stress.sigma, stress.tau};
 #pragma omp critical(fragkit_break_events)
-                broken.push_back(e);
-            }
+            broken.push_back(e);
         }
-        const Vec3 nxf = n.cross(f_j);
-        out.f_j = f_j;
-        out.t_i = -g.arm_i * nxf - m_j;  // (x_c - x_i) x (-f_j) - m_j
-        out.t_j = -g.arm_j * nxf + m_j;  // (x_c - x_j) x f_j + m_j
     }
     }  // omp parallel
     if (broken.empty()) return;
@@ -234,16 +259,15 @@ void Simulation::gather_forces() {
         Vec3 f = Vec3::Zero(), t = Vec3::Zero();
         for (const Incidence* inc : {&bond_inc_, &contact_inc_}) {
             const std::vector<PairLoad>& load = inc == &bond_inc_ ? bond_load_ : contact_load_;
-            for (int e = inc->start[b]; e < inc->start[b + 1]; ++e) {
-                const int code = inc->entry[e];
-                const PairLoad& l = load[code >> 1];
-                if (code & 1) {
-                    f += l.f_j;
-                    t += l.t_j;
-                } else {
-                    f -= l.f_j;
-                    t += l.t_i;
-                }
+            for (int e = inc->start_j[b]; e < inc->start_j[b + 1]; ++e) {
+                const PairLoad& l = load[inc->as_j[e]];
+                f += l.f_j;
+                t += l.t_j;
+            }
+            for (int p = inc->start_i[b]; p < inc->start_i[b + 1]; ++p) {
+                const PairLoad& l = load[p];
+                f -= l.f_j;
+                t += l.t_i;
             }
         }
         if (gravity) f += balls.mass[b] * g;
@@ -270,30 +294,52 @@ void Simulation::integrate_impl() {
         const double s = (vel > 0.0) - (vel < 0.0);
         return force - alpha * std::abs(force) * s;
     };
+    // Raw arrays, component d of ball b at [3 b + d], and a loop without branches, so that it
+    // vectorises across balls (a fixed ball's velocity is selected, not skipped).
+    double* x = balls.x.data();
+    double* v = balls.v.data();
+    double* w = balls.w.data();
+    const double* f = balls.f.data();
+    const double* t = balls.t.data();
+    const double* x0 = x_at_rebuild_.data();
+    const double* inv_mass = balls.inv_mass.data();
+    const double* inv_inertia = balls.inv_inertia.data();
+    const double* mass = balls.mass.data();
+    const double* inertia = balls.inertia.data();
+    const std::uint8_t* fixed = balls.fixed.data();
     double max_move2 = max_ball_move2_;
-    bool finite = true;  // NaN or infinity anywhere in a ball's force or position
+    // NaN or infinity anywhere in a ball's force or position: s - s is 0 for any finite s.
+    int bad = 0;
     // The largest energy of one ball: a max reduction, so the instability test gives the same
     // answer for any thread count (a sum's rounding would depend on it).
     double ke_max = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_move2, ke_max) reduction(&& : finite) \
-    if (n > kParallelMin)
+#pragma omp parallel for simd schedule(static) reduction(max : max_move2, ke_max) \
+    reduction(| : bad) if (n > kParallelMin)
     for (int b = 0; b < n; ++b) {
-        finite = finite && std::isfinite(balls.f.col(b).sum() + balls.t.col(b).sum());
-        if (!balls.fixed[b]) {
-            const double im = balls.inv_mass[b], ii = balls.inv_inertia[b];
-            for (int d = 0; d < 3; ++d) {
-                balls.v(d, b) += damped(balls.f(d, b), balls.v(d, b)) * im * dt;
-                balls.w(d, b) += damped(balls.t(d, b), balls.w(d, b)) * ii * dt;
-            }
+        const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
+                            ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
+        bad |= !(load - load == 0.0);
+        const double im = inv_mass[b], ii = inv_inertia[b];
+        const bool free = fixed[b] == 0;
+        double move2 = 0.0, v2 = 0.0, w2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+            const int q = 3 * b + d;
+            const double vq = free ? v[q] + damped(f[q], v[q]) * im * dt : v[q];
+            const double wq = free ? w[q] + damped(t[q], w[q]) * ii * dt : w[q];
+            v[q] = vq;
+            w[q] = wq;
+            x[q] = x[q] + vq * dt;
+            const double moved = x[q] - x0[q];
+            // Eigen's squaredNorm order, (a0^2 + a1^2) + a2^2.
+            move2 = d == 0 ? moved * moved : move2 + moved * moved;
+            v2 = d == 0 ? vq * vq : v2 + vq * vq;
+            w2 = d == 0 ? wq * wq : w2 + wq * wq;
         }
-        balls.x.col(b) += balls.v.col(b) * dt;
-        if constexpr (kTrackEnergy)
-            ke_max = std::max(ke_max, balls.mass[b] * balls.v.col(b).squaredNorm() +
-                                          balls.inertia[b] * balls.w.col(b).squaredNorm());
-        const double move2 = (balls.x.col(b) - x_at_rebuild_.col(b)).squaredNorm();
-        finite = finite && std::isfinite(move2);
+        if constexpr (kTrackEnergy) ke_max = std::max(ke_max, mass[b] * v2 + inertia[b] * w2);
+        bad |= !(move2 - move2 == 0.0);
         max_move2 = std::max(max_move2, move2);
     }
+    const bool finite = bad == 0;
     max_ball_move2_ = max_move2;
     finite_ = finite;
     if constexpr (kTrackEnergy) {
@@ -301,7 +347,7 @@ void Simulation::integrate_impl() {
         growth_streak_ = (ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_) ? growth_streak_ + 1 : 0;
         ke_max_ = ke_max;
     }
-    for (Wall& w : walls) w.displacement += w.def.velocity * dt;
+    for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt;
 }
 
 }  // namespace fragkit

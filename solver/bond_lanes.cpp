@@ -1,0 +1,171 @@
+// See bond_lanes.h. Each expression is written as the scalar one it mirrors associates, since
+// bitwise agreement depends on the order of operations. Branch-free: | and & rather than || and
+// &&, and selects rather than ifs, or the loop would not vectorise (the values are the same).
+#include "bond_lanes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fragkit {
+namespace {
+
+// Eigen's dot product and squared norm of a 3-vector sum in index order: (a0 b0 + a1 b1) + a2 b2.
+inline double dot3(double ax, double ay, double az, double bx, double by, double bz) {
+    return (ax * bx + ay * by) + az * bz;
+}
+
+template <bool kUniform>
+[[gnu::always_inline]] inline bool lanes(BondLanes& l, const BondLaneConstants& c) {
+    const double dt = c.dt;
+    const BondLaneSection u = l.section;
+    int failed = 0;
+#pragma omp simd reduction(| : failed)
+    for (int k = 0; k < l.count; ++k) {
+        const double kn_area = kUniform ? u.kn_area : l.kn_area[k];
+        const double ks_area = kUniform ? u.ks_area : l.ks_area[k];
+        const double ks_polar = kUniform ? u.ks_polar : l.ks_polar[k];
+        const double kn_inertia = kUniform ? u.kn_inertia : l.kn_inertia[k];
+        const double inv_area = kUniform ? u.inv_area : l.inv_area[k];
+        const double bend = kUniform ? u.bend : l.bend[k];
+        const double twist = kUniform ? u.twist : l.twist[k];
+        const double lin_kn = kUniform ? u.lin_kn : l.lin_kn[k];
+        const double lin_ks = kUniform ? u.lin_ks : l.lin_ks[k];
+
+        // ball_pair_geometry (pair_geometry.h).
+        const double dx = l.xj[0][k] - l.xi[0][k], dy = l.xj[1][k] - l.xi[1][k],
+                     dz = l.xj[2][k] - l.xi[2][k];
+        const double d2 = dot3(dx, dy, dz, dx, dy, dz);
+        const double dist = std::sqrt(d2);  // d.norm()
+        const double inv = 1.0 / dist;      // d * (1.0 / dist)
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const double ri = kUniform ? u.ri : l.ri[k], rj = kUniform ? u.rj : l.rj[k];
+        const double gap = dist - ri - rj;
+        const double arm_i = ri + 0.5 * gap, arm_j = rj + 0.5 * gap;
+        const double wix = l.wi[0][k], wiy = l.wi[1][k], wiz = l.wi[2][k];
+        const double wjx = l.wj[0][k], wjy = l.wj[1][k], wjz = l.wj[2][k];
+        // (vj - arm_j wj x n) - (vi + arm_i wi x n), each cross product as Eigen forms it.
+        const double cjx = wjy * nz - wjz * ny, cjy = wjz * nx - wjx * nz, cjz = wjx * ny - wjy * nx;
+        const double cix = wiy * nz - wiz * ny, ciy = wiz * nx - wix * nz, ciz = wix * ny - wiy * nx;
+        const double dux = ((l.vj[0][k] - arm_j * cjx) - (l.vi[0][k] + arm_i * cix)) * dt;
+        const double duy = ((l.vj[1][k] - arm_j * cjy) - (l.vi[1][k] + arm_i * ciy)) * dt;
+        const double duz = ((l.vj[2][k] - arm_j * cjz) - (l.vi[2][k] + arm_i * ciz)) * dt;
+        const double dun = dot3(dux, duy, duz, nx, ny, nz);
+        const double dusx = dux - dun * nx, dusy = duy - dun * ny, dusz = duz - dun * nz;
+        const double thx = (wjx - wix) * dt, thy = (wjy - wiy) * dt, thz = (wjz - wiz) * dt;
+        const double dtt = dot3(thx, thy, thz, nx, ny, nz);
+        const double dtbx = thx - dtt * nx, dtby = thy - dtt * ny, dtbz = thz - dtt * nz;
+
+        // LinearContact::compute, which acts only when the balls touch (gap <= 0).
+        const bool touching = gap <= 0.0;
+        double cfx = l.cfs[0][k], cfy = l.cfs[1][k], cfz = l.cfs[2][k];
+        const double cdot = dot3(cfx, cfy, cfz, nx, ny, nz);  // rotate_into_plane
+        cfx = (cfx - cdot * nx) - lin_ks * dusx;                // then fs -= ks dus
+        cfy = (cfy - cdot * ny) - lin_ks * dusy;
+        cfz = (cfz - cdot * nz) - lin_ks * dusz;
+        const double cfn = -lin_kn * gap;
+        const double limit = c.friction * cfn;
+        const double cfs2 = dot3(cfx, cfy, cfz, cfx, cfy, cfz);
+        const bool slides = cfs2 > limit * limit;
+        const double slip = limit / std::sqrt(cfs2);  // fs *= limit / sqrt(fs2)
+        cfx = !touching ? 0.0 : slides ? cfx * slip : cfx;
+        cfy = !touching ? 0.0 : slides ? cfy * slip : cfy;
+        cfz = !touching ? 0.0 : slides ? cfz * slip : cfz;
+        double fx = touching ? cfn * nx + cfx : 0.0;  // f_j = fn n + fs
+        double fy = touching ? cfn * ny + cfy : 0.0;
+        double fz = touching ? cfn * nz + cfz : 0.0;
+
+        // ParallelBond::update.
+        double fsx = l.fs[0][k], fsy = l.fs[1][k], fsz = l.fs[2][k];
+        double mbx = l.mb[0][k], mby = l.mb[1][k], mbz = l.mb[2][k];
+        const double sdot = dot3(fsx, fsy, fsz, nx, ny, nz);
+        const double mdot = dot3(mbx, mby, mbz, nx, ny, nz);
+        fsx = (fsx - sdot * nx) - ks_area * dusx;
+        fsy = (fsy - sdot * ny) - ks_area * dusy;
+        fsz = (fsz - sdot * nz) - ks_area * dusz;
+        mbx = (mbx - mdot * nx) - kn_inertia * dtbx;
+        mby = (mby - mdot * ny) - kn_inertia * dtby;
+        mbz = (mbz - mdot * nz) - kn_inertia * dtbz;
+        const double fn = l.fn[k] + kn_area * dun;
+        const double mt = l.mt[k] - ks_polar * dtt;
+
+        // ParallelBond::check.
+        const double sigma_n = fn * inv_area;
+        const double t_margin = c.tensile_strength - sigma_n;
+        const double mb2 = dot3(mbx, mby, mbz, mbx, mby, mbz);
+        const bool tensile = (t_margin <= 0.0) | (bend * bend * mb2 >= t_margin * t_margin);
+        const double sigma_cap = c.tensile_strength < sigma_n ? c.tensile_strength : sigma_n;
+        const double tau_c = c.cohesion - sigma_cap * c.tan_phi;
+        const double s_margin = tau_c - twist * std::abs(mt);
+        const double fs2 = dot3(fsx, fsy, fsz, fsx, fsy, fsz);
+        const bool shear =
+            (s_margin <= 0.0) | (fs2 * inv_area * inv_area >= s_margin * s_margin);
+        const bool intact = l.intact[k] != 0.0;
+        const bool holds = intact & !tensile & !shear;
+
+        // f_j += -Fn n + Fs and m_j = Mt n + Mb for a bond that holds.
+        fx = holds ? fx + (-fn * nx + fsx) : fx;
+        fy = holds ? fy + (-fn * ny + fsy) : fy;
+        fz = holds ? fz + (-fn * nz + fsz) : fz;
+        const double mx = holds ? mt * nx + mbx : 0.0;
+        const double my = holds ? mt * ny + mby : 0.0;
+        const double mz = holds ? mt * nz + mbz : 0.0;
+        const double nfx = ny * fz - nz * fy, nfy = nz * fx - nx * fz, nfz = nx * fy - ny * fx;
+
+        // A broken bond whose balls are apart: nothing at all (the scalar kernel's early exit).
+        const bool apart = !intact & (d2 > (ri + rj) * (ri + rj));
+        l.cfn[k] = (touching & !apart) ? cfn : 0.0;
+        l.cfs[0][k] = apart ? 0.0 : cfx;
+        l.cfs[1][k] = apart ? 0.0 : cfy;
+        l.cfs[2][k] = apart ? 0.0 : cfz;
+        l.f[0][k] = apart ? 0.0 : fx;
+        l.f[1][k] = apart ? 0.0 : fy;
+        l.f[2][k] = apart ? 0.0 : fz;
+        l.ti[0][k] = apart ? 0.0 : -arm_i * nfx - mx;  // (x_c - x_i) x (-f_j) - m_j
+        l.ti[1][k] = apart ? 0.0 : -arm_i * nfy - my;
+        l.ti[2][k] = apart ? 0.0 : -arm_i * nfz - mz;
+        l.tj[0][k] = apart ? 0.0 : -arm_j * nfx + mx;  // (x_c - x_j) x f_j + m_j
+        l.tj[1][k] = apart ? 0.0 : -arm_j * nfy + my;
+        l.tj[2][k] = apart ? 0.0 : -arm_j * nfz + mz;
+        l.fn[k] = fn;
+        l.fs[0][k] = fsx, l.fs[1][k] = fsy, l.fs[2][k] = fsz;
+        l.mt[k] = mt;
+        l.mb[0][k] = mbx, l.mb[1][k] = mby, l.mb[2][k] = mbz;
+        const bool fails = intact & (tensile | shear);
+        l.verdict[k] = !fails ? 0.0 : tensile ? 1.0 : 2.0;
+        failed |= fails;
+    }
+    return failed != 0;
+}
+
+}  // namespace
+
+BondLaneSection make_lane_section(const ParallelBond::Params& bp, const LinearContact::Params& cp,
+                                  double ri, double rj) {
+    const ParallelBond::Section sec = ParallelBond::section(bp, std::min(ri, rj), ri + rj);
+    const LinearContact::Stiffness lin = LinearContact::stiffness(cp, std::min(ri, rj), ri + rj);
+    return {sec.kn * sec.area,        // ParallelBond::update's products
+            sec.ks * sec.area,
+            sec.ks * sec.polar,
+            sec.kn * sec.inertia,
+            sec.inv_area,             // ParallelBond::check's
+            bp.moment_factor * 4.0 * sec.inv_area * sec.inv_rb,
+            bp.moment_factor * 2.0 * sec.inv_area * sec.inv_rb,
+            lin.kn,
+            lin.ks,
+            ri,
+            rj};
+}
+
+// One copy of the loop per instruction set, picked when the program loads (GCC's function
+// multi-versioning): AVX2 where the machine has it, SSE2 anywhere else. Without fused
+// multiply-add (-ffp-contract=off) both give the same bits. Sanitizer builds take the plain
+// function: ifunc resolvers run before the sanitizer runtime is ready.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c) {
+    return l.uniform ? lanes<true>(l, c) : lanes<false>(l, c);
+}
+
+}  // namespace fragkit

@@ -1,0 +1,91 @@
+// The bond kernel's arithmetic (pair geometry, the pair's linear contact, the parallel bond's
+// update and failure test) over a block of bonds at once, staged lane by lane so the compiler
+// vectorises it across bonds (issue 2: the bond kernel was two thirds of the step, and its
+// 3-vectors are too short for SIMD one bond at a time). Working on the solver's arrays in
+// place instead (strided and indexed loads in the loop) measured 1.3x slower than staging.
+//
+// The arithmetic is the same, operation for operation, as the scalar laws it mirrors
+// (pair_geometry.h, LinearContact::compute, ParallelBond::update and ::check): each sum and
+// product in the same order, no fused multiply-add, branches turned into selects. So a lane
+// gives bitwise the scalar result, whatever SIMD width the machine has.
+// tests/solver/bond_lanes_test.cpp holds the two to each other bit for bit; the step benchmark
+// prints a state hash.
+#pragma once
+
+#include "laws/linear_contact.h"
+#include "laws/parallel_bond.h"
+
+namespace fragkit {
+
+/// A bond's constants as the scalar laws form them from ParallelBond::Section and
+/// LinearContact::Stiffness.
+struct BondLaneSection {
+    double kn_area;     ///< kn_b A [N/m]
+    double ks_area;     ///< ks_b A [N/m]
+    double ks_polar;    ///< ks_b J [N m]
+    double kn_inertia;  ///< kn_b I [N m]
+    double inv_area;    ///< 1 / A [1/m^2]
+    double bend;        ///< beta Rb / I [1/m^3]
+    double twist;       ///< beta Rb / J [1/m^3]
+    double lin_kn;      ///< the linear contact's kn [N/m]
+    double lin_ks;      ///< its ks [N/m]
+    double ri, rj;      ///< the radii these were made for [m]
+};
+
+/// The constants of a bond between balls of radii ri and rj, formed as the laws form them.
+BondLaneSection make_lane_section(const ParallelBond::Params& bp, const LinearContact::Params& cp,
+                                  double ri, double rj);
+
+struct BondLanes {
+    static constexpr int kWidth = 32;
+    int count = 0;  ///< lanes in use, at most kWidth
+
+    // Motion of the two balls at t.
+    alignas(64) double xi[3][kWidth], xj[3][kWidth];
+    alignas(64) double vi[3][kWidth], vj[3][kWidth];
+    alignas(64) double wi[3][kWidth], wj[3][kWidth];
+    alignas(64) double ri[kWidth], rj[kWidth];
+    alignas(64) double intact[kWidth];  ///< 1 intact, 0 broken
+
+    /// True when every ball has the same radius, so `section` holds for all lanes (a packing
+    /// of equal balls) and ri, rj are not staged; otherwise lane k's radii and constants are
+    /// in the arrays.
+    bool uniform = true;
+    BondLaneSection section{};
+    alignas(64) double kn_area[kWidth], ks_area[kWidth], ks_polar[kWidth], kn_inertia[kWidth];
+    alignas(64) double inv_area[kWidth], bend[kWidth], twist[kWidth];
+    alignas(64) double lin_kn[kWidth], lin_ks[kWidth];
+
+    // State, updated in place: the linear contact's forces and the bond's (values at t - dt on
+    // entry, at t on return; a bond that fails keeps the values it failed under).
+    alignas(64) double cfn[kWidth], cfs[3][kWidth];
+    alignas(64) double fn[kWidth], fs[3][kWidth], mt[kWidth], mb[3][kWidth];
+
+    // Results.
+    alignas(64) double f[3][kWidth];   ///< force on ball j (ball i gets -f) [N]
+    alignas(64) double ti[3][kWidth];  ///< torque on ball i [N m]
+    alignas(64) double tj[3][kWidth];  ///< torque on ball j [N m]
+    /// 0: holds (or was already broken), 1: fails in tension now, 2: fails in shear now. A lane
+    /// that fails contributes its linear contact only, as the scalar kernel does; a broken
+    /// bond's balls that are apart get a zero load and a cleared contact.
+    alignas(64) double verdict[kWidth];
+
+    void set_lane_section(int k, const BondLaneSection& s) {
+        kn_area[k] = s.kn_area, ks_area[k] = s.ks_area, ks_polar[k] = s.ks_polar;
+        kn_inertia[k] = s.kn_inertia, inv_area[k] = s.inv_area, bend[k] = s.bend;
+        twist[k] = s.twist, lin_kn[k] = s.lin_kn, lin_ks[k] = s.lin_ks;
+    }
+};
+
+struct BondLaneConstants {
+    double dt;                ///< [s]
+    double friction;          ///< the linear contact's mu [-]
+    double tensile_strength;  ///< sigma_c [Pa]
+    double cohesion;          ///< c [Pa]
+    double tan_phi;           ///< tan of the bond's friction angle [-]
+};
+
+/// Advance the `count` lanes of `l` over one step. Returns whether any lane fails.
+bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c);
+
+}  // namespace fragkit
