@@ -44,6 +44,7 @@ Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> 
                        std::make_pair(bonds.i[b], bonds.j[b]));
     bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     bond_inc_.build(balls.size(), bonds.i, bonds.j);
+    direct_threads_ = 0;
     refresh();
 }
 
@@ -101,6 +102,7 @@ void Simulation::rebuild_neighbours() {
     contacts = std::move(next);
     contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     contact_inc_.build(balls.size(), contacts.i, contacts.j);
+    direct_threads_ = 0;
 
     // Ball-wall candidates, sorted by (wall, ball), merged the same way.
     WallContacts wnext;
@@ -394,6 +396,7 @@ void Simulation::load_state(StateReader& r) {
             r.fail("a wall contact names a wall or ball that does not exist");
     contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     contact_inc_.build(n, contacts.i, contacts.j);
+    direct_threads_ = 0;
     bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     bond_inc_.build(n, bonds.i, bonds.j);
     finite_ = true;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "bonds.h"
@@ -164,9 +165,14 @@ private:
     std::uint32_t step_once();
 
     // Stages of one step (step.cpp).
-    void compute_bond_forces();
-    void compute_contact_forces();
-    void gather_forces();
+    void compute_pair_forces();  // the next three, in one parallel region
+    void bond_pass(int t, int threads, std::vector<BondBreakEvent>& broken);
+    void contact_pass(int t, int threads);
+    void gather_pass(int b_lo, int b_hi);
+    /// Thread t's share [first, second) of `count` items among `threads`.
+    static std::pair<int, int> share(int count, int t, int threads);
+    /// Which balls the pair passes sum directly with this many threads (step.cpp).
+    void update_direct(int threads);
     void compute_wall_forces();
     void integrate();
     template <bool kTrackEnergy>
@@ -183,6 +189,8 @@ private:
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<PairLoad> bond_load_, contact_load_;
     Incidence bond_inc_, contact_inc_;
+    std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
+    int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;
 };

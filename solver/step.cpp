@@ -4,6 +4,8 @@
 // the loads of its pairs in a fixed (pair index) order. No floating-point sum depends on how
 // OpenMP splits the loops, so the same case gives bitwise the same state for any number of
 // threads. Bond failures found in parallel are sorted by bond index before they are emitted.
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -46,15 +48,7 @@ std::uint32_t Simulation::step_once() {
     times_.seconds[0] += seconds_since(t0);
     if (status != kStepOk) return status;
 
-    t0 = Clock::now();
-    compute_bond_forces();
-    times_.seconds[1] += seconds_since(t0);
-    t0 = Clock::now();
-    compute_contact_forces();
-    times_.seconds[2] += seconds_since(t0);
-    t0 = Clock::now();
-    gather_forces();
-    times_.seconds[3] += seconds_since(t0);
+    compute_pair_forces();  // stages 1-3: bonds, contacts, per-ball sums (timed inside)
     t0 = Clock::now();
     compute_wall_forces();  // after the gather: it adds onto the gathered ball forces
     times_.seconds[4] += seconds_since(t0);
@@ -69,7 +63,85 @@ std::uint32_t Simulation::step_once() {
     return status;
 }
 
-void Simulation::compute_bond_forces() {
+// The three pair stages run in one parallel region, each thread over its own fixed share of
+// the bonds, the contacts and the balls (share()), with barriers between them. A ball whose
+// bonds all fall in one thread's share, and whose contacts all fall in one thread's share, is
+// summed on the fly by those threads, in pair order from zero: bitwise the gather's sum, without
+// reading the pair loads back. The others, near the shares' edges (all of them are direct with
+// one thread), are gathered from the loads as before.
+void Simulation::compute_pair_forces() {
+    const int n = balls.size();
+    std::vector<BondBreakEvent> broken;
+    auto t0 = Clock::now();
+#pragma omp parallel if (n > kParallelMin)
+    {
+        const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+        if (direct_threads_ != threads) update_direct(threads);  // implicit barrier after
+        const auto [b_lo, b_hi] = share(n, t, threads);
+        balls.f.middleCols(b_lo, b_hi - b_lo).setZero();
+        balls.t.middleCols(b_lo, b_hi - b_lo).setZero();
+#pragma omp barrier
+        bond_pass(t, threads, broken);
+#pragma omp barrier
+        if (t == 0) {
+            const auto now = Clock::now();
+            times_.seconds[1] += std::chrono::duration<double>(now - t0).count();
+            t0 = now;
+        }
+        contact_pass(t, threads);
+#pragma omp barrier
+        if (t == 0) {
+            const auto now = Clock::now();
+            times_.seconds[2] += std::chrono::duration<double>(now - t0).count();
+            t0 = now;
+        }
+        gather_pass(b_lo, b_hi);
+    }  // omp parallel
+    times_.seconds[3] += seconds_since(t0);
+    if (broken.empty()) return;
+    // Rare path: emit the events in bond order (the order threads found them in varies).
+    std::sort(broken.begin(), broken.end(),
+              [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
+    events.insert(events.end(), broken.begin(), broken.end());
+}
+
+std::pair<int, int> Simulation::share(int count, int t, int threads) {
+    const auto at = [&](int k) { return static_cast<int>(static_cast<long>(count) * k / threads); };
+    return {at(t), at(t + 1)};
+}
+
+void Simulation::update_direct(int threads) {
+    const int n = balls.size();
+    const int blocks = (bonds.size() + BondLanes::kWidth - 1) / BondLanes::kWidth;
+    // The thread whose share of `count` items holds item k.
+    auto owner = [threads](int count, int k) {
+        int t = 0;
+        while (t + 1 < threads && share(count, t + 1, threads).first <= k) ++t;
+        return t;
+    };
+    // One thread holds all of a ball's pairs in a list when it holds the first and the last.
+    auto one_thread = [&](const Incidence& inc, int b, auto unit) {
+        const bool has_j = inc.start_j[b] < inc.start_j[b + 1];
+        const bool has_i = inc.start_i[b] < inc.start_i[b + 1];
+        if (!has_j && !has_i) return true;
+        const int first = has_j ? inc.as_j[inc.start_j[b]] : inc.start_i[b];
+        const int last = has_i ? inc.start_i[b + 1] - 1 : inc.as_j[inc.start_j[b + 1] - 1];
+        return unit(first) == unit(last);
+    };
+    direct_.assign(n, 0);
+    for (int b = 0; b < n; ++b) {
+        const bool bonds_one = one_thread(bond_inc_, b, [&](int p) {
+            return owner(blocks, p / BondLanes::kWidth);
+        });
+        const bool contacts_one =
+            one_thread(contact_inc_, b, [&](int p) { return owner(contacts.size(), p); });
+        direct_[b] = bonds_one && contacts_one;
+    }
+    direct_threads_ = threads;
+}
+
+void Simulation::bond_pass(int t, int threads, std::vector<BondBreakEvent>& broken) {
     static_assert(sizeof(PairLoad) == 9 * sizeof(double), "PairLoad is written as nine doubles");
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
@@ -96,16 +168,16 @@ void Simulation::compute_bond_forces() {
     double* cfs = bonds.contact_fs.data();
     const BondState* state = bonds.state.data();
     PairLoad* load = bond_load_.data();
-    std::vector<BondBreakEvent> broken;
-#pragma omp parallel if (nb > kParallelMin)
-    {
+    double* ball_f = balls.f.data();
+    double* ball_t = balls.t.data();
+    const std::uint8_t* direct = direct_.data();
+    const auto [blk_lo, blk_hi] = share(blocks, t, threads);
     BondLanes lanes;
     lanes.uniform = uniform;
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
     BondLaneSection mixed{};  // mixed radii: the last pair's section, often the next one's too
     mixed.ri = mixed.rj = -1.0;
-#pragma omp for schedule(static)
-    for (int blk = 0; blk < blocks; ++blk) {
+    for (int blk = blk_lo; blk < blk_hi; ++blk) {
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         // Stage the block lane by lane.
@@ -140,6 +212,19 @@ void Simulation::compute_bond_forces() {
                 cfs[3 * b + d] = lanes.cfs[d][k];
             }
             cfn[b] = lanes.cfn[k];
+            // Direct sums, as the gather would form them: ball i gets -f_j and t_i, j gets
+            // f_j and t_j.
+            const int i = bi[b], j = bj[b];
+            if (direct[i])
+                for (int d = 0; d < 3; ++d) {
+                    ball_f[3 * i + d] -= lanes.f[d][k];
+                    ball_t[3 * i + d] += lanes.ti[d][k];
+                }
+            if (direct[j])
+                for (int d = 0; d < 3; ++d) {
+                    ball_f[3 * j + d] += lanes.f[d][k];
+                    ball_t[3 * j + d] += lanes.tj[d][k];
+                }
             if (lanes.intact[k] == 0.0) continue;
             fn[b] = lanes.fn[k];
             mt[b] = lanes.mt[k];
@@ -170,20 +255,14 @@ void Simulation::compute_bond_forces() {
             broken.push_back(e);
         }
     }
-    }  // omp parallel
-    if (broken.empty()) return;
-    // Rare path: emit the events in bond order (the order threads found them in varies).
-    std::sort(broken.begin(), broken.end(),
-              [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
-    events.insert(events.end(), broken.begin(), broken.end());
 }
 
-void Simulation::compute_contact_forces() {
+void Simulation::contact_pass(int t, int threads) {
     const double dt = dt_;
     const LinearContact::Params& cp = material.contact;
-    const int nc = contacts.size();
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
-    for (int c = 0; c < nc; ++c) {
+    const std::uint8_t* direct = direct_.data();
+    const auto [c_lo, c_hi] = share(contacts.size(), t, threads);
+    for (int c = c_lo; c < c_hi; ++c) {
         const int i = contacts.i[c], j = contacts.j[c];
         const double ri = balls.radius[i], rj = balls.radius[j];
         PairLoad& out = contact_load_[c];
@@ -208,6 +287,14 @@ void Simulation::compute_contact_forces() {
         out.f_j = f_j;
         out.t_i = -g.arm_i * nxf;
         out.t_j = -g.arm_j * nxf;
+        if (direct[i]) {
+            balls.f.col(i) -= out.f_j;
+            balls.t.col(i) += out.t_i;
+        }
+        if (direct[j]) {
+            balls.f.col(j) += out.f_j;
+            balls.t.col(j) += out.t_j;
+        }
     }
 }
 
@@ -249,31 +336,31 @@ void Simulation::compute_wall_forces() {
     }
 }
 
-void Simulation::gather_forces() {
-    const int n = balls.size();
+void Simulation::gather_pass(int b_lo, int b_hi) {
     const Vec3 g = params.gravity;
     const bool gravity = !g.isZero();
-    const bool external = balls.f_ext.cols() == n;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (int b = 0; b < n; ++b) {
-        Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-        for (const Incidence* inc : {&bond_inc_, &contact_inc_}) {
-            const std::vector<PairLoad>& load = inc == &bond_inc_ ? bond_load_ : contact_load_;
-            for (int e = inc->start_j[b]; e < inc->start_j[b + 1]; ++e) {
-                const PairLoad& l = load[inc->as_j[e]];
-                f += l.f_j;
-                t += l.t_j;
+    const bool external = balls.f_ext.cols() == balls.size();
+    for (int b = b_lo; b < b_hi; ++b) {
+        if (!direct_[b]) {
+            Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+            for (const Incidence* inc : {&bond_inc_, &contact_inc_}) {
+                const std::vector<PairLoad>& load = inc == &bond_inc_ ? bond_load_ : contact_load_;
+                for (int e = inc->start_j[b]; e < inc->start_j[b + 1]; ++e) {
+                    const PairLoad& l = load[inc->as_j[e]];
+                    f += l.f_j;
+                    t += l.t_j;
+                }
+                for (int p = inc->start_i[b]; p < inc->start_i[b + 1]; ++p) {
+                    const PairLoad& l = load[p];
+                    f -= l.f_j;
+                    t += l.t_i;
+                }
             }
-            for (int p = inc->start_i[b]; p < inc->start_i[b + 1]; ++p) {
-                const PairLoad& l = load[p];
-                f -= l.f_j;
-                t += l.t_i;
-            }
+            balls.f.col(b) = f;
+            balls.t.col(b) = t;
         }
-        if (gravity) f += balls.mass[b] * g;
-        if (external) f += balls.f_ext.col(b);
-        balls.f.col(b) = f;
-        balls.t.col(b) = t;
+        if (gravity) balls.f.col(b) += balls.mass[b] * g;
+        if (external) balls.f.col(b) += balls.f_ext.col(b);
     }
 }
 
