@@ -1,4 +1,5 @@
 add_library(fragkit_solver STATIC
+  ball_motion.cpp
   bond_lanes.cpp
   bonds.cpp
   checkpoint.cpp
@@ -19,7 +20,7 @@ add_subdirectory(case)
 add_subdirectory(history)
 add_subdirectory(run)
 add_subdirectory(interop)
-# The lane kernel's selects only vectorise if g++ may compute both sides of a branch, which
+# The vectorised loops' selects only vectorise if g++ may compute both sides of a branch, which
 # floating-point trap semantics forbid. Values are unchanged (no reassociation, no FMA); only
 # the FP exception flags, which nothing reads, may differ.
-set_source_files_properties(bond_lanes.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(bond_lanes.cpp ball_motion.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

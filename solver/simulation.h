@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "ball_motion.h"
 #include "bonds.h"
 #include "events.h"
 #include "particles.h"
@@ -165,7 +166,7 @@ private:
     std::uint32_t step_once();
 
     // Stages of one step (step.cpp).
-    void compute_pair_forces();  // the next three, in one parallel region
+    void run_stages();  // the next four and the integration, in one parallel region
     void bond_pass(int t, int threads, std::vector<BondBreakEvent>& broken);
     void contact_pass(int t, int threads);
     void gather_pass(int b_lo, int b_hi);
@@ -174,9 +175,6 @@ private:
     /// Which balls the pair passes sum directly with this many threads (step.cpp).
     void update_direct(int threads);
     void compute_wall_forces();
-    void integrate();
-    template <bool kTrackEnergy>
-    void integrate_impl();
 
     double dt_ = 0.0, critical_dt_ = 0.0;
     double skin_ = 0.0;
@@ -189,6 +187,7 @@ private:
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<PairLoad> bond_load_, contact_load_;
     Incidence bond_inc_, contact_inc_;
+    std::vector<BallMotionResult> motion_parts_;  ///< per thread, from the integration
     std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;

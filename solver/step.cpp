@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "ball_motion.h"
 #include "bond_lanes.h"
 #include "pair_geometry.h"
 #include "simulation.h"
@@ -48,14 +49,7 @@ std::uint32_t Simulation::step_once() {
     times_.seconds[0] += seconds_since(t0);
     if (status != kStepOk) return status;
 
-    compute_pair_forces();  // stages 1-3: bonds, contacts, per-ball sums (timed inside)
-    t0 = Clock::now();
-    compute_wall_forces();  // after the gather: it adds onto the gathered ball forces
-    times_.seconds[4] += seconds_since(t0);
-    t0 = Clock::now();
-    integrate();
-    times_.seconds[5] += seconds_since(t0);
-
+    run_stages();  // stages 1-5, timed inside
     ++step;
     time += dt_;
     if (!finite_) status |= kStepNonFinite;
@@ -63,42 +57,72 @@ std::uint32_t Simulation::step_once() {
     return status;
 }
 
-// The three pair stages run in one parallel region, each thread over its own fixed share of
-// the bonds, the contacts and the balls (share()), with barriers between them. A ball whose
-// bonds all fall in one thread's share, and whose contacts all fall in one thread's share, is
-// summed on the fly by those threads, in pair order from zero: bitwise the gather's sum, without
-// reading the pair loads back. The others, near the shares' edges (all of them are direct with
-// one thread), are gathered from the loads as before.
-void Simulation::compute_pair_forces() {
+// The stages after the neighbour check run in one parallel region, each thread over its own
+// fixed share of the bonds, the contacts and the balls (share()), with barriers between them.
+// A ball whose bonds all fall in one thread's share, and whose contacts all fall in one
+// thread's share, is summed on the fly by those threads, in pair order from zero: bitwise the
+// gather's sum, without reading the pair loads back. The others, near the shares' edges (with
+// one thread there are none), are gathered from the loads as before.
+void Simulation::run_stages() {
     const int n = balls.size();
     std::vector<BondBreakEvent> broken;
+    const BallMotion motion{balls.x.data(),        balls.v.data(),           balls.w.data(),
+                            balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
+                            balls.inv_mass.data(), balls.inv_inertia.data(), balls.mass.data(),
+                            balls.inertia.data(),  balls.fixed.data()};
     auto t0 = Clock::now();
+    // Thread 0 times each stage; the barrier before it means every thread has finished it.
+    auto lap = [&](int stage) {
+        const auto now = Clock::now();
+        times_.seconds[stage] += std::chrono::duration<double>(now - t0).count();
+        t0 = now;
+    };
 #pragma omp parallel if (n > kParallelMin)
     {
         const int threads = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single
-        if (direct_threads_ != threads) update_direct(threads);  // implicit barrier after
+        {
+            if (direct_threads_ != threads) update_direct(threads);
+            motion_parts_.assign(threads, BallMotionResult{});
+        }  // implicit barrier
         const auto [b_lo, b_hi] = share(n, t, threads);
         balls.f.middleCols(b_lo, b_hi - b_lo).setZero();
         balls.t.middleCols(b_lo, b_hi - b_lo).setZero();
 #pragma omp barrier
         bond_pass(t, threads, broken);
 #pragma omp barrier
-        if (t == 0) {
-            const auto now = Clock::now();
-            times_.seconds[1] += std::chrono::duration<double>(now - t0).count();
-            t0 = now;
-        }
+        if (t == 0) lap(1);
         contact_pass(t, threads);
 #pragma omp barrier
-        if (t == 0) {
-            const auto now = Clock::now();
-            times_.seconds[2] += std::chrono::duration<double>(now - t0).count();
-            t0 = now;
-        }
+        if (t == 0) lap(2);
         gather_pass(b_lo, b_hi);
+#pragma omp barrier
+#pragma omp single
+        {
+            lap(3);
+            compute_wall_forces();  // serial, after the gather: it adds onto the ball sums
+            lap(4);
+        }  // implicit barrier
+        motion_parts_[t] =
+            advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
     }  // omp parallel
-    times_.seconds[3] += seconds_since(t0);
+    // Maxima and "all finite" do not depend on the order they are combined in.
+    double max_move2 = max_ball_move2_, ke_max = 0.0;
+    bool finite = true;
+    for (const BallMotionResult& r : motion_parts_) {
+        max_move2 = std::max(max_move2, r.max_move2);
+        ke_max = std::max(ke_max, r.ke_max);
+        finite = finite && r.finite;
+    }
+    max_ball_move2_ = max_move2;
+    finite_ = finite;
+    if (params.detect_instability) {
+        ke_max *= 0.5;
+        growth_streak_ = (ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_) ? growth_streak_ + 1 : 0;
+        ke_max_ = ke_max;
+    }
+    for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt_;
+    lap(5);
     if (broken.empty()) return;
     // Rare path: emit the events in bond order (the order threads found them in varies).
     std::sort(broken.begin(), broken.end(),
@@ -362,79 +386,6 @@ void Simulation::gather_pass(int b_lo, int b_hi) {
         if (gravity) balls.f.col(b) += balls.mass[b] * g;
         if (external) balls.f.col(b) += balls.f_ext.col(b);
     }
-}
-
-void Simulation::integrate() {
-    // Two loops, so that a run without the instability check pays nothing for it.
-    if (params.detect_instability) integrate_impl<true>();
-    else integrate_impl<false>();
-}
-
-template <bool kTrackEnergy>
-void Simulation::integrate_impl() {
-    const double dt = dt_;
-    const double alpha = params.damping;
-    const int n = balls.size();
-    // Local non-viscous damping per degree of freedom: F_i - alpha |F_i| sign(v_i)
-    // (Potyondy & Cundall 2004 eq. 4; Cundall 1987).
-    auto damped = [alpha](double force, double vel) {
-        const double s = (vel > 0.0) - (vel < 0.0);
-        return force - alpha * std::abs(force) * s;
-    };
-    // Raw arrays, component d of ball b at [3 b + d], and a loop without branches, so that it
-    // vectorises across balls (a fixed ball's velocity is selected, not skipped).
-    double* x = balls.x.data();
-    double* v = balls.v.data();
-    double* w = balls.w.data();
-    const double* f = balls.f.data();
-    const double* t = balls.t.data();
-    const double* x0 = x_at_rebuild_.data();
-    const double* inv_mass = balls.inv_mass.data();
-    const double* inv_inertia = balls.inv_inertia.data();
-    const double* mass = balls.mass.data();
-    const double* inertia = balls.inertia.data();
-    const std::uint8_t* fixed = balls.fixed.data();
-    double max_move2 = max_ball_move2_;
-    // NaN or infinity anywhere in a ball's force or position: s - s is 0 for any finite s.
-    int bad = 0;
-    // The largest energy of one ball: a max reduction, so the instability test gives the same
-    // answer for any thread count (a sum's rounding would depend on it).
-    double ke_max = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : max_move2, ke_max) \
-    reduction(| : bad) if (n > kParallelMin)
-    for (int b = 0; b < n; ++b) {
-        const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
-                            ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
-        bad |= !(load - load == 0.0);
-        const double im = inv_mass[b], ii = inv_inertia[b];
-        const bool free = fixed[b] == 0;
-        double move2 = 0.0, v2 = 0.0, w2 = 0.0;
-        for (int d = 0; d < 3; ++d) {
-            const int q = 3 * b + d;
-            const double vq = free ? v[q] + damped(f[q], v[q]) * im * dt : v[q];
-            const double wq = free ? w[q] + damped(t[q], w[q]) * ii * dt : w[q];
-            v[q] = vq;
-            w[q] = wq;
-            x[q] = x[q] + vq * dt;
-            const double moved = x[q] - x0[q];
-            // Eigen's squaredNorm order, (a0^2 + a1^2) + a2^2.
-            move2 = d == 0 ? moved * moved : move2 + moved * moved;
-            v2 = d == 0 ? vq * vq : v2 + vq * vq;
-            w2 = d == 0 ? wq * wq : w2 + wq * wq;
-        }
-        if constexpr (kTrackEnergy) ke_max = std::max(ke_max, mass[b] * v2 + inertia[b] * w2);
-        bad |= !(move2 - move2 == 0.0);
-        max_move2 = std::max(max_move2, move2);
-    }
-    const bool finite = bad == 0;
-    max_ball_move2_ = max_move2;
-    finite_ = finite;
-    if constexpr (kTrackEnergy) {
-        ke_max *= 0.5;
-        growth_streak_ = (ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_) ? growth_streak_ + 1 : 0;
-        ke_max_ = ke_max;
-    }
-    for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt;
 }
 
 }  // namespace fragkit

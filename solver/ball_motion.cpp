@@ -1,0 +1,67 @@
+// See ball_motion.h. The loop is branch-free (a fixed ball's velocity is selected, not
+// skipped) so that it vectorises across balls.
+#include "ball_motion.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fragkit {
+namespace {
+
+template <bool kTrackEnergy>
+[[gnu::always_inline]] inline BallMotionResult advance(const BallMotion& m, int lo, int hi,
+                                                       double dt, double alpha) {
+    // Local non-viscous damping per degree of freedom: F_i - alpha |F_i| sign(v_i)
+    // (Potyondy & Cundall 2004 eq. 4; Cundall 1987).
+    auto damped = [alpha](double force, double vel) {
+        const double s = (vel > 0.0) - (vel < 0.0);
+        return force - alpha * std::abs(force) * s;
+    };
+    double* x = m.x;
+    double* v = m.v;
+    double* w = m.w;
+    const double* f = m.f;
+    const double* t = m.t;
+    double max_move2 = 0.0, ke_max = 0.0;
+    int bad = 0;  // s - s is 0 for any finite s, NaN otherwise
+#pragma omp simd reduction(max : max_move2, ke_max) reduction(| : bad)
+    for (int b = lo; b < hi; ++b) {
+        const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
+                            ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
+        bad |= !(load - load == 0.0);
+        const double im = m.inv_mass[b], ii = m.inv_inertia[b];
+        const bool free = m.fixed[b] == 0;
+        double move2 = 0.0, v2 = 0.0, w2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+            const int q = 3 * b + d;
+            const double vq = free ? v[q] + damped(f[q], v[q]) * im * dt : v[q];
+            const double wq = free ? w[q] + damped(t[q], w[q]) * ii * dt : w[q];
+            v[q] = vq;
+            w[q] = wq;
+            x[q] = x[q] + vq * dt;
+            const double moved = x[q] - m.x0[q];
+            // Eigen's squaredNorm order, (a0^2 + a1^2) + a2^2.
+            move2 = d == 0 ? moved * moved : move2 + moved * moved;
+            v2 = d == 0 ? vq * vq : v2 + vq * vq;
+            w2 = d == 0 ? wq * wq : w2 + wq * wq;
+        }
+        if constexpr (kTrackEnergy) ke_max = std::max(ke_max, m.mass[b] * v2 + m.inertia[b] * w2);
+        bad |= !(move2 - move2 == 0.0);
+        max_move2 = std::max(max_move2, move2);
+    }
+    return {max_move2, ke_max, bad == 0};
+}
+
+}  // namespace
+
+// AVX2 where the machine has it, SSE2 anywhere else: the same bits (no FMA; see bond_lanes.cpp).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+BallMotionResult advance_balls(const BallMotion& m, int lo, int hi, double dt, double alpha,
+                               bool track_energy) {
+    return track_energy ? advance<true>(m, lo, hi, dt, alpha) : advance<false>(m, lo, hi, dt, alpha);
+}
+
+}  // namespace fragkit
