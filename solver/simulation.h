@@ -37,6 +37,10 @@ struct SolverParams {
     /// Stop on geometric kinetic-energy growth (kStepEnergyGrowth). Packing turns it off: its
     /// random start with large overlaps is violent by design, and its calm cycles tame it.
     bool detect_instability = true;
+    /// A specimen of at most this many balls steps on one thread: below it, forking costs more
+    /// than it saves, and on a busy machine a waiting partner thread costs far more. Results do
+    /// not depend on it (step.cpp); tests set 0 to run small specimens through the threaded path.
+    int parallel_min_balls = 2048;
 };
 
 /// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.

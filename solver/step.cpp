@@ -19,9 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Below this many items a loop runs on one thread: forking costs more than it saves, and on a
-// busy machine a spinning partner thread costs far more.
-constexpr int kParallelMin = 2048;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -77,7 +74,7 @@ void Simulation::run_stages() {
         times_.seconds[stage] += std::chrono::duration<double>(now - t0).count();
         t0 = now;
     };
-#pragma omp parallel if (n > kParallelMin)
+#pragma omp parallel if (n > params.parallel_min_balls)
     {
         const int threads = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single

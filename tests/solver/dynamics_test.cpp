@@ -193,7 +193,9 @@ TEST(TimeStep, RequestedStepAboveTheEstimateIsAnError) {
     EXPECT_EQ(sim.step, 0);  // nothing was stepped
 }
 
-// A small fracture: a bonded block crushed between two plates until bonds break.
+// A small fracture: a bonded block crushed between two plates until bonds break. Threaded
+// whatever its size (parallel_min_balls = 0), so that with several threads each one has its
+// share of bonds, contacts and balls, and balls at the shares' edges go through the gather.
 Simulation crushed_block() {
     Particles p = test::fcc_block(4);
     Bonds b = install_bonds(p, 2e-6);
@@ -206,14 +208,16 @@ Simulation crushed_block() {
     top.normal = Vec3(0, -1, 0);
     top.velocity = Vec3(0, -0.5, 0);
     Material m;  // Table 1 values
-    return Simulation(std::move(p), std::move(b), {bottom, top}, m, SolverParams{});
+    SolverParams sp;
+    sp.parallel_min_balls = 0;
+    return Simulation(std::move(p), std::move(b), {bottom, top}, m, sp);
 }
 
 TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
     const int saved = omp_get_max_threads();
     std::vector<std::uint64_t> hashes;
     std::vector<std::size_t> breaks;
-    for (int threads : {1, 2, 1, 2}) {
+    for (int threads : {1, 2, 3, 1, 2, 3}) {  // 3: shares of unequal sizes
         omp_set_num_threads(threads);
         Simulation sim = crushed_block();
         ASSERT_EQ(sim.advance(2000), kStepOk);
