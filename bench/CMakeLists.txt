@@ -3,3 +3,5 @@ target_link_libraries(fragkit_bench_step PRIVATE fragkit::solver fragkit_warning
 target_compile_definitions(fragkit_bench_step PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(fragkit_bench_analysis analysis_bench.cpp)
 target_link_libraries(fragkit_bench_analysis PRIVATE fragkit::analysis fragkit_warnings)
+add_executable(fragkit_bench_neighbours neighbours_bench.cpp)
+target_link_libraries(fragkit_bench_neighbours PRIVATE fragkit::history fragkit::solver fragkit_warnings)

@@ -14,24 +14,44 @@ void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<in
     const double r_max = balls.radius.maxCoeff();
     const double cell = 2.0 * r_max + std::max(max_gap, 0.0);
     if (!balls.x.allFinite()) return;  // a blown-up state: the step reports it as non-finite
-    const Vec3 lo = balls.x.rowwise().minCoeff();
-    const Vec3 hi = balls.x.rowwise().maxCoeff();
+    // The grid covers the bulk of the balls: the 5th to 95th percentile of each coordinate,
+    // widened by a fifth of that range and a cell either side (all of a compact specimen), and
+    // never beyond the balls. A ball outside it (debris flying off) is counted in the nearest
+    // edge cell: clamping keeps neighbouring cells neighbours, so no pair is missed, and the few
+    // strays there cost only distance tests. Spanning the grid over every ball instead let one
+    // far ball stretch the cells over the whole specimen: in the knife-edge study cases debris
+    // flies metres away at ~10 m/s, and each neighbour rebuild became O(n^2).
+    Vec3 lo, hi;
+    {
+        std::vector<double> c(n);
+        const int k_lo = n / 20, k_hi = n - 1 - n / 20;
+        for (int d = 0; d < 3; ++d) {
+            for (int i = 0; i < n; ++i) c[i] = balls.x(d, i);
+            std::nth_element(c.begin(), c.begin() + k_lo, c.end());
+            const double q_lo = c[k_lo];
+            std::nth_element(c.begin(), c.begin() + k_hi, c.end());
+            const double q_hi = c[k_hi];
+            const double margin = 0.2 * (q_hi - q_lo) + cell;
+            lo[d] = std::max(q_lo - margin, balls.x.row(d).minCoeff());
+            hi[d] = std::min(q_hi + margin, balls.x.row(d).maxCoeff());
+        }
+    }
     // Cells at least `cell` wide, so every partner of a ball lies in its 27 neighbouring cells.
-    // The cell count is capped (cells then get wider) so that a stray ball far away cannot
-    // make the grid huge.
+    // The cell count is capped (cells then get wider).
     int dims[3];
     double width[3];
     const long max_cells = std::max<long>(8L * n, 4096);
     for (double c = cell;; c *= 1.26) {
         for (int d = 0; d < 3; ++d) {
             const double span = hi[d] - lo[d];
-            dims[d] = static_cast<int>(std::min(span / c, 1023.0)) + 1;  // in double: spans may be huge
+            dims[d] = static_cast<int>(std::min(span / c, 1023.0)) + 1;
             width[d] = std::max(c, span / dims[d]);
         }
         if (static_cast<long>(dims[0]) * dims[1] * dims[2] <= max_cells) break;
     }
     auto coord = [&](int i, int d) {
-        return std::min(static_cast<int>((balls.x(d, i) - lo[d]) / width[d]), dims[d] - 1);
+        const double q = std::clamp((balls.x(d, i) - lo[d]) / width[d], 0.0, dims[d] - 1.0);
+        return static_cast<int>(q);
     };
     const long ncell = static_cast<long>(dims[0]) * dims[1] * dims[2];
     std::vector<int> cell_of(n), start(ncell + 1, 0), sorted(n);
