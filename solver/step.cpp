@@ -1,9 +1,11 @@
 // One time step as a sequence of named stages over the arrays (style.md, principle 6).
 //
-// Determinism: every pair kernel writes only its own PairLoad slot, and each ball then sums
-// the loads of its pairs in a fixed (pair index) order. No floating-point sum depends on how
-// OpenMP splits the loops, so the same case gives bitwise the same state for any number of
-// threads. Bond failures found in parallel are sorted by bond index before they are emitted.
+// Determinism: every pair kernel writes only its own PairLoad slot, and each ball's force and
+// torque are summed from zero over its pairs in pair-index order, either on the fly by the one
+// thread that holds all its pairs or afterwards from the slots (run_stages). No floating-point
+// sum depends on how the work is split, so the same case gives bitwise the same state for any
+// number of threads. Bond failures found in parallel are sorted by bond index before they are
+// emitted.
 #include <omp.h>
 
 #include <algorithm>
