@@ -171,7 +171,7 @@ private:
 
     // Stages of one step (step.cpp).
     void run_stages();  // the next four and the integration, in one parallel region
-    void bond_pass(int t, int threads, std::vector<BondBreakEvent>& broken);
+    void bond_pass(int t, int threads, bool uniform_radii, std::vector<BondBreakEvent>& broken);
     void contact_pass(int t, int threads);
     void gather_pass(int b_lo, int b_hi);
     /// Thread t's share [first, second) of `count` items among `threads`.
@@ -185,7 +185,7 @@ private:
     int rebuilds_ = 0;
     Eigen::Matrix3Xd x_at_rebuild_;
     std::vector<Vec3> wall_disp_at_rebuild_;
-    double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated in integrate)
+    double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated by the integration)
     bool finite_ = true;           ///< the last step's forces and positions were all finite
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled

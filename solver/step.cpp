@@ -69,6 +69,9 @@ void Simulation::run_stages() {
                             balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
                             balls.inv_mass.data(), balls.inv_inertia.data(), balls.mass.data(),
                             balls.inertia.data(),  balls.fixed.data()};
+    // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
+    // Checked every step, once, since packing grows the radii between steps.
+    const bool uniform = n > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
     auto t0 = Clock::now();
     // Thread 0 times each stage; the barrier before it means every thread has finished it.
     auto lap = [&](int stage) {
@@ -88,7 +91,7 @@ void Simulation::run_stages() {
         balls.f.middleCols(b_lo, b_hi - b_lo).setZero();
         balls.t.middleCols(b_lo, b_hi - b_lo).setZero();
 #pragma omp barrier
-        bond_pass(t, threads, broken);
+        bond_pass(t, threads, uniform, broken);
 #pragma omp barrier
         if (t == 0) lap(1);
         contact_pass(t, threads);
@@ -164,7 +167,8 @@ void Simulation::update_direct(int threads) {
     direct_threads_ = threads;
 }
 
-void Simulation::bond_pass(int t, int threads, std::vector<BondBreakEvent>& broken) {
+void Simulation::bond_pass(int t, int threads, bool uniform,
+                           std::vector<BondBreakEvent>& broken) {
     static_assert(sizeof(PairLoad) == 9 * sizeof(double), "PairLoad is written as nine doubles");
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
@@ -172,8 +176,6 @@ void Simulation::bond_pass(int t, int threads, std::vector<BondBreakEvent>& brok
     const BondLaneConstants constants{dt_, cp.friction, bp.tensile_strength, bp.cohesion, tan_phi};
     const int nb = bonds.size();
     const int blocks = (nb + BondLanes::kWidth - 1) / BondLanes::kWidth;
-    // Equal balls (every packing fragkit makes): one section for all bonds, no radii staged.
-    const bool uniform = balls.size() > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
     const double r0 = balls.size() > 0 ? balls.radius[0] : 0.0;
     // Raw pointers: stores through doubles could otherwise alias the containers' own pointers,
     // and the compiler would reload them for every bond.
