@@ -127,11 +127,23 @@ void Simulation::rebuild_neighbours() {
         }
     }
     wall_contacts = std::move(wnext);
+    index_wall_contacts();
 
     x_at_rebuild_ = balls.x;
     wall_disp_at_rebuild_.clear();
     for (const Wall& w : walls) wall_disp_at_rebuild_.push_back(w.displacement);
     max_ball_move2_ = 0.0;
+}
+
+void Simulation::index_wall_contacts() {
+    const int n = balls.size(), nw = wall_contacts.size();
+    wall_load_.assign(nw, WallLoad{Vec3::Zero(), Vec3::Zero()});
+    wall_inc_start_.assign(n + 1, 0);
+    for (int c = 0; c < nw; ++c) ++wall_inc_start_[wall_contacts.ball[c] + 1];
+    for (int b = 0; b < n; ++b) wall_inc_start_[b + 1] += wall_inc_start_[b];
+    wall_inc_.resize(nw);
+    std::vector<int> fill(wall_inc_start_.begin(), wall_inc_start_.end() - 1);
+    for (int c = 0; c < nw; ++c) wall_inc_[fill[wall_contacts.ball[c]]++] = c;
 }
 
 void Simulation::update_timestep() {
@@ -399,6 +411,7 @@ void Simulation::load_state(StateReader& r) {
     direct_threads_ = 0;
     bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     bond_inc_.build(n, bonds.i, bonds.j);
+    index_wall_contacts();
     finite_ = true;
 }
 

@@ -107,7 +107,7 @@ struct Incidence {
 struct StageTimes {
     static constexpr int kCount = 6;
     static constexpr std::array<const char*, kCount> names = {
-        "neighbours", "bond_forces", "contact_forces", "gather", "wall_forces", "integrate"};
+        "neighbours", "bond_forces", "contact_forces", "wall_forces", "sync", "gather_integrate"};
     std::array<double, kCount> seconds{};
 };
 
@@ -173,12 +173,16 @@ private:
     void run_stages();  // the next four and the integration, in one parallel region
     void bond_pass(int t, int threads, bool uniform_radii, std::vector<BondBreakEvent>& broken);
     void contact_pass(int t, int threads);
-    void gather_pass(int b_lo, int b_hi);
+    void wall_contact_pass(int t, int threads);
+    /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
+    /// external and wall forces.
+    void finish_balls(int b_lo, int b_hi);
     /// Thread t's share [first, second) of `count` items among `threads`.
     static std::pair<int, int> share(int count, int t, int threads);
     /// Which balls the pair passes sum directly with this many threads (step.cpp).
     void update_direct(int threads);
-    void compute_wall_forces();
+    /// wall_inc_ and wall_load_ for the current wall_contacts.
+    void index_wall_contacts();
 
     double dt_ = 0.0, critical_dt_ = 0.0;
     double skin_ = 0.0;
@@ -191,8 +195,16 @@ private:
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<PairLoad> bond_load_, contact_load_;
     Incidence bond_inc_, contact_inc_;
+    struct WallLoad {
+        Vec3 f, t;  ///< force and torque on the ball [N], [N m]
+    };
+    std::vector<WallLoad> wall_load_;  ///< per wall contact; valid where its fn is not 0
+    /// Each ball's wall contacts, in wall-contact order: wall_inc_[wall_inc_start_[b] ..
+    /// wall_inc_start_[b + 1]).
+    std::vector<int> wall_inc_start_, wall_inc_;
     std::vector<BallMotionResult> motion_parts_;  ///< per thread, from the integration
     std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
+    std::vector<std::vector<int>> direct_zero_;  ///< per thread: the direct balls it sums
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;

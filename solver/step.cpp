@@ -56,12 +56,15 @@ std::uint32_t Simulation::step_once() {
     return status;
 }
 
-// The stages after the neighbour check run in one parallel region, each thread over its own
-// fixed share of the bonds, the contacts and the balls (share()), with barriers between them.
-// A ball whose bonds all fall in one thread's share, and whose contacts all fall in one
-// thread's share, is summed on the fly by those threads, in pair order from zero: bitwise the
-// gather's sum, without reading the pair loads back. The others, near the shares' edges (with
-// one thread there are none), are gathered from the loads as before.
+// The stages after the neighbour check run in one parallel region with one barrier in it.
+// Phase 1: each thread computes its fixed share of the bonds, then of the ball contacts, then of
+// the wall contacts (share()), writing each pair's load to its own slot. A ball whose bonds and
+// contacts all fall in one thread's shares is summed on the fly by that thread, in pair order
+// from zero: bitwise the gather's sum, without reading the loads back. Phase 2, after the
+// barrier: each thread takes its share of the balls, gathers the others from the loads (near
+// the shares' edges; with one thread there are none), adds gravity, external and wall forces
+// in that order, and integrates them. Every sum is formed in the same order whatever the
+// thread count, so the state is bitwise the same for any number of threads.
 void Simulation::run_stages() {
     const int n = balls.size();
     std::vector<BondBreakEvent> broken;
@@ -72,42 +75,58 @@ void Simulation::run_stages() {
     // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
     // Checked every step, once, since packing grows the radii between steps.
     const bool uniform = n > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
+    const bool parallel = n > params.parallel_min_balls;
+    // The region's thread count, as OpenMP will give it (checked inside, in case it does not).
+    const int expected = parallel ? omp_get_max_threads() : 1;
+    if (direct_threads_ != expected) update_direct(expected);
+    motion_parts_.assign(expected, BallMotionResult{});
     auto t0 = Clock::now();
-    // Thread 0 times each stage; the barrier before it means every thread has finished it.
+    // Thread 0 times its own part of each stage; "sync" is its wait at the barrier, the
+    // imbalance between the threads' shares.
     auto lap = [&](int stage) {
         const auto now = Clock::now();
         times_.seconds[stage] += std::chrono::duration<double>(now - t0).count();
         t0 = now;
     };
-#pragma omp parallel if (n > params.parallel_min_balls)
+#pragma omp parallel if (parallel)
     {
         const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+        if (threads != direct_threads_) {  // every thread sees the same: all take this branch
+#pragma omp barrier
 #pragma omp single
-        {
-            if (direct_threads_ != threads) update_direct(threads);
-            motion_parts_.assign(threads, BallMotionResult{});
-        }  // implicit barrier
-        const auto [b_lo, b_hi] = share(n, t, threads);
-        balls.f.middleCols(b_lo, b_hi - b_lo).setZero();
-        balls.t.middleCols(b_lo, b_hi - b_lo).setZero();
-#pragma omp barrier
+            {
+                update_direct(threads);
+                motion_parts_.assign(threads, BallMotionResult{});
+            }  // implicit barrier
+        }
+        for (int b : direct_zero_[t]) {
+            balls.f.col(b).setZero();
+            balls.t.col(b).setZero();
+        }
         bond_pass(t, threads, uniform, broken);
-#pragma omp barrier
         if (t == 0) lap(1);
         contact_pass(t, threads);
-#pragma omp barrier
         if (t == 0) lap(2);
-        gather_pass(b_lo, b_hi);
+        wall_contact_pass(t, threads);
+        if (t == 0) lap(3);
 #pragma omp barrier
-#pragma omp single
-        {
-            lap(3);
-            compute_wall_forces();  // serial, after the gather: it adds onto the ball sums
-            lap(4);
-        }  // implicit barrier
+        if (t == 0) lap(4);
+        const auto [b_lo, b_hi] = share(n, t, threads);
+        finish_balls(b_lo, b_hi);
         motion_parts_[t] =
             advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
     }  // omp parallel
+    // The walls' totals, in wall-contact order.
+    for (Wall& w : walls) {
+        w.force.setZero();
+        w.contacts = 0;
+    }
+    for (int c = 0; c < wall_contacts.size(); ++c) {
+        if (wall_contacts.fn[c] == 0.0) continue;
+        Wall& w = walls[wall_contacts.wall[c]];
+        w.force += wall_load_[c].f;
+        ++w.contacts;
+    }
     // Maxima and "all finite" do not depend on the order they are combined in.
     double max_move2 = max_ball_move2_, ke_max = 0.0;
     bool finite = true;
@@ -146,23 +165,32 @@ void Simulation::update_direct(int threads) {
         while (t + 1 < threads && share(count, t + 1, threads).first <= k) ++t;
         return t;
     };
-    // One thread holds all of a ball's pairs in a list when it holds the first and the last.
+    // The one thread that holds all of a ball's pairs in a list (it holds the first and the
+    // last), -1 when there are none, -2 when they are split.
     auto one_thread = [&](const Incidence& inc, int b, auto unit) {
         const bool has_j = inc.start_j[b] < inc.start_j[b + 1];
         const bool has_i = inc.start_i[b] < inc.start_i[b + 1];
-        if (!has_j && !has_i) return true;
+        if (!has_j && !has_i) return -1;
         const int first = has_j ? inc.as_j[inc.start_j[b]] : inc.start_i[b];
         const int last = has_i ? inc.start_i[b + 1] - 1 : inc.as_j[inc.start_j[b + 1] - 1];
-        return unit(first) == unit(last);
+        return unit(first) == unit(last) ? unit(first) : -2;
     };
     direct_.assign(n, 0);
+    direct_zero_.assign(threads, {});
     for (int b = 0; b < n; ++b) {
-        const bool bonds_one = one_thread(bond_inc_, b, [&](int p) {
+        const int by_bonds = one_thread(bond_inc_, b, [&](int p) {
             return owner(blocks, p / BondLanes::kWidth);
         });
-        const bool contacts_one =
+        const int by_contacts =
             one_thread(contact_inc_, b, [&](int p) { return owner(contacts.size(), p); });
-        direct_[b] = bonds_one && contacts_one;
+        // Both lists' pairs with one thread (or one list empty); a ball with no pairs at all
+        // is left to the gather, which gives it zero.
+        int t = -2;
+        if (by_bonds >= 0 && (by_contacts == -1 || by_contacts == by_bonds)) t = by_bonds;
+        if (by_bonds == -1 && by_contacts >= 0) t = by_contacts;
+        if (t < 0) continue;
+        direct_[b] = 1;
+        direct_zero_[t].push_back(b);
     }
     direct_threads_ = threads;
 }
@@ -323,18 +351,13 @@ void Simulation::contact_pass(int t, int threads) {
     }
 }
 
-void Simulation::compute_wall_forces() {
+void Simulation::wall_contact_pass(int t, int threads) {
     const double dt = dt_;
     const LinearContact::Params& cp = material.wall_contact;
-    for (Wall& w : walls) {
-        w.force.setZero();
-        w.contacts = 0;
-    }
-    // Serial: a few hundred contacts at most, summed in a fixed order into the wall totals.
-    const int nc = wall_contacts.size();
-    for (int c = 0; c < nc; ++c) {
+    const auto [c_lo, c_hi] = share(wall_contacts.size(), t, threads);
+    for (int c = c_lo; c < c_hi; ++c) {
         const int b = wall_contacts.ball[c];
-        Wall& w = walls[wall_contacts.wall[c]];
+        const Wall& w = walls[wall_contacts.wall[c]];
         const double r = balls.radius[b];
         const WallProximity prox = wall_proximity(w, balls.x.col(b));
         PairKinematics k;
@@ -352,16 +375,13 @@ void Simulation::compute_wall_forces() {
         const LinearContact::Force lf = LinearContact::compute(k, s, cp.friction, fs);
         wall_contacts.fs.col(c) = fs;
         wall_contacts.fn[c] = lf.fn;
-        if (lf.fn == 0.0) continue;
+        if (lf.fn == 0.0) continue;  // no load: finish_balls and the totals skip it
         const Vec3 f = lf.fn * k.n + fs;
-        balls.f.col(b) += f;
-        balls.t.col(b) -= arm * k.n.cross(f);
-        w.force += f;
-        ++w.contacts;
+        wall_load_[c] = {f, -arm * k.n.cross(f)};
     }
 }
 
-void Simulation::gather_pass(int b_lo, int b_hi) {
+void Simulation::finish_balls(int b_lo, int b_hi) {
     const Vec3 g = params.gravity;
     const bool gravity = !g.isZero();
     const bool external = balls.f_ext.cols() == balls.size();
@@ -386,6 +406,12 @@ void Simulation::gather_pass(int b_lo, int b_hi) {
         }
         if (gravity) balls.f.col(b) += balls.mass[b] * g;
         if (external) balls.f.col(b) += balls.f_ext.col(b);
+        for (int e = wall_inc_start_[b]; e < wall_inc_start_[b + 1]; ++e) {
+            const int c = wall_inc_[e];
+            if (wall_contacts.fn[c] == 0.0) continue;
+            balls.f.col(b) += wall_load_[c].f;
+            balls.t.col(b) += wall_load_[c].t;
+        }
     }
 }
 
