@@ -22,9 +22,9 @@ template <bool kTrackEnergy>
     double* w = m.w;
     const double* f = m.f;
     const double* t = m.t;
-    double max_move2 = 0.0, ke_max = 0.0;
+    double max_excess = 0.0, ke_max = 0.0;
     int bad = 0;  // s - s is 0 for any finite s, NaN otherwise
-#pragma omp simd reduction(max : max_move2, ke_max) reduction(| : bad)
+#pragma omp simd reduction(max : max_excess, ke_max) reduction(| : bad)
     for (int b = lo; b < hi; ++b) {
         const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
                             ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
@@ -47,9 +47,10 @@ template <bool kTrackEnergy>
         }
         if constexpr (kTrackEnergy) ke_max = std::max(ke_max, m.mass[b] * v2 + m.inertia[b] * w2);
         bad |= !(move2 - move2 == 0.0);
-        max_move2 = std::max(max_move2, move2);
+        // move2 > limit exactly when move2 - limit > 0 (IEEE subtraction keeps the sign).
+        max_excess = std::max(max_excess, move2 - m.move_limit2[b]);
     }
-    return {max_move2, ke_max, bad == 0};
+    return {max_excess, ke_max, bad == 0};
 }
 
 }  // namespace

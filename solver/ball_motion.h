@@ -16,6 +16,7 @@ struct BallMotion {
     const double* f;            ///< resultant force at t [N]
     const double* t;            ///< resultant torque at t [N m]
     const double* x0;           ///< centre at the last neighbour rebuild [m]
+    const double* move_limit2;  ///< squared move from x0 that calls for a rebuild [m^2]
     const double* inv_mass;     ///< [1/kg]
     const double* inv_inertia;  ///< [1/(kg m^2)]
     const double* mass;         ///< [kg]
@@ -24,7 +25,9 @@ struct BallMotion {
 };
 
 struct BallMotionResult {
-    double max_move2 = 0.0;  ///< largest squared distance from x0 [m^2]
+    /// Largest squared distance from x0 less the ball's move_limit2, or 0 [m^2]: a rebuild is
+    /// due when it is positive.
+    double max_excess = 0.0;
     double ke_max = 0.0;     ///< largest m v^2 + I w^2 of one ball (twice its energy) [J]
     bool finite = true;      ///< no NaN or infinity in a force, torque or position
 };

@@ -19,7 +19,7 @@
 
 namespace fragkit {
 
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: per-ball rebuild move limits
 
 class CheckpointError : public std::runtime_error {
 public:

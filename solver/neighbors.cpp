@@ -7,13 +7,12 @@
 
 namespace fragkit {
 
-void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<int, int>>& out) {
-    out.clear();
-    const int n = balls.size();
-    if (n < 2) return;
-    const double r_max = balls.radius.maxCoeff();
-    const double cell = 2.0 * r_max + std::max(max_gap, 0.0);
-    if (!balls.x.allFinite()) return;  // a blown-up state: the step reports it as non-finite
+CellGrid::CellGrid(const Particles& balls, double max_gap)
+    : x_(balls.x.data()), r_(balls.radius.data()), n_(balls.size()), max_gap_(max_gap) {
+    const int n = n_;
+    if (n < 2 || !balls.x.allFinite()) return;  // a blown-up state: the step reports it
+    r_max_ = balls.radius.maxCoeff();
+    const double cell = 2.0 * r_max_ + std::max(max_gap, 0.0);
     // The grid covers the bulk of the balls: the 5th to 95th percentile of each coordinate,
     // widened by a fifth of that range and a cell either side (all of a compact specimen), and
     // never beyond the balls. A ball outside it (debris flying off) is counted in the nearest
@@ -21,7 +20,6 @@ void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<in
     // strays there cost only distance tests. Spanning the grid over every ball instead let one
     // far ball stretch the cells over the whole specimen: in the knife-edge study cases debris
     // flies metres away at ~10 m/s, and each neighbour rebuild became O(n^2).
-    Vec3 lo, hi;
     {
         std::vector<double> c(n);
         const int k_lo = n / 20, k_hi = n - 1 - n / 20;
@@ -32,60 +30,90 @@ void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<in
             std::nth_element(c.begin(), c.begin() + k_hi, c.end());
             const double q_hi = c[k_hi];
             const double margin = 0.2 * (q_hi - q_lo) + cell;
-            lo[d] = std::max(q_lo - margin, balls.x.row(d).minCoeff());
-            hi[d] = std::min(q_hi + margin, balls.x.row(d).maxCoeff());
+            lo_[d] = std::max(q_lo - margin, balls.x.row(d).minCoeff());
+            hi_[d] = std::min(q_hi + margin, balls.x.row(d).maxCoeff());
         }
     }
     // Cells at least `cell` wide, so every partner of a ball lies in its 27 neighbouring cells.
     // The cell count is capped (cells then get wider).
-    int dims[3];
-    double width[3];
     const long max_cells = std::max<long>(8L * n, 4096);
     for (double c = cell;; c *= 1.26) {
         for (int d = 0; d < 3; ++d) {
-            const double span = hi[d] - lo[d];
-            dims[d] = static_cast<int>(std::min(span / c, 1023.0)) + 1;
-            width[d] = std::max(c, span / dims[d]);
+            const double span = hi_[d] - lo_[d];
+            dims_[d] = static_cast<int>(std::min(span / c, 1023.0)) + 1;
+            width_[d] = std::max(c, span / dims_[d]);
         }
-        if (static_cast<long>(dims[0]) * dims[1] * dims[2] <= max_cells) break;
+        if (static_cast<long>(dims_[0]) * dims_[1] * dims_[2] <= max_cells) break;
     }
-    auto coord = [&](int i, int d) {
-        const double q = std::clamp((balls.x(d, i) - lo[d]) / width[d], 0.0, dims[d] - 1.0);
-        return static_cast<int>(q);
+    const long ncell = static_cast<long>(dims_[0]) * dims_[1] * dims_[2];
+    cell_of_.resize(n);
+    start_.assign(ncell + 1, 0);
+    sorted_.resize(n);
+    for (int i = 0; i < n; ++i) {
+        int q[3];
+        for (int d = 0; d < 3; ++d) cell_range(balls.x(d, i), balls.x(d, i), d, q[d], q[d]);
+        const int c = (q[2] * dims_[1] + q[1]) * dims_[0] + q[0];
+        cell_of_[i] = c;
+        ++start_[c + 1];
+    }
+    for (long c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (int i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
+}
+
+// The cells [first, last] along axis d that hold every ball with a coordinate in [a, b]:
+// clamped into the grid, so a stray beyond an edge maps to that edge cell. A ball in a cell
+// outside the range lies outside [a, b]: an interior cell's balls lie within it, and an edge
+// cell's strays lie beyond it, away from the range.
+void CellGrid::cell_range(double a, double b, int d, int& first, int& last) const {
+    auto cell = [&](double q) {
+        return static_cast<int>(std::clamp((q - lo_[d]) / width_[d], 0.0, dims_[d] - 1.0));
     };
-    const long ncell = static_cast<long>(dims[0]) * dims[1] * dims[2];
-    std::vector<int> cell_of(n), start(ncell + 1, 0), sorted(n);
-    for (int i = 0; i < n; ++i) {
-        const int c = (coord(i, 2) * dims[1] + coord(i, 1)) * dims[0] + coord(i, 0);
-        cell_of[i] = c;
-        ++start[c + 1];
+    first = cell(a);
+    last = cell(b);
+}
+
+double CellGrid::outside_distance(int i) const {
+    if (sorted_.empty()) return 0.0;
+    double d2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+        const double q = position(i, d);
+        const double out = q < lo_[d] ? lo_[d] - q : q > hi_[d] ? q - hi_[d] : 0.0;
+        d2 += out * out;
     }
-    for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
-    {
-        std::vector<int> fill(start.begin(), start.end() - 1);
-        for (int i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
-    }
+    return std::sqrt(d2);
+}
+
+void CellGrid::pairs(std::vector<std::pair<int, int>>& out) const {
+    out.clear();
+    if (sorted_.empty()) return;
     std::vector<int> row;
-    for (int i = 0; i < n; ++i) {
-        const Vec3 xi = balls.x.col(i);
-        const double ri = balls.radius[i];
-        const int c = cell_of[i];
-        const int cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
+    for (int i = 0; i < n_; ++i) {
+        const double xi[3] = {position(i, 0), position(i, 1), position(i, 2)};
+        const double ri = radius(i);
+        const int c = cell_of_[i];
+        const int cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
         row.clear();
-        for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, dims[2] - 1); ++z)
-            for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, dims[1] - 1); ++y)
-                for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, dims[0] - 1); ++x) {
-                    const int cc = (z * dims[1] + y) * dims[0] + x;
-                    for (int s = start[cc]; s < start[cc + 1]; ++s) {
-                        const int j = sorted[s];
+        for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, dims_[2] - 1); ++z)
+            for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, dims_[1] - 1); ++y)
+                for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, dims_[0] - 1); ++x) {
+                    const int cc = (z * dims_[1] + y) * dims_[0] + x;
+                    for (int s = start_[cc]; s < start_[cc + 1]; ++s) {
+                        const int j = sorted_[s];
                         if (j <= i) continue;
-                        const double reach = ri + balls.radius[j] + max_gap;
-                        if ((balls.x.col(j) - xi).squaredNorm() <= reach * reach) row.push_back(j);
+                        const double reach = ri + radius(j) + max_gap_;
+                        const double dx = position(j, 0) - xi[0], dy = position(j, 1) - xi[1],
+                                     dz = position(j, 2) - xi[2];
+                        if ((dx * dx + dy * dy) + dz * dz <= reach * reach) row.push_back(j);
                     }
                 }
         std::sort(row.begin(), row.end());
         for (int j : row) out.emplace_back(i, j);
     }
+}
+
+void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<int, int>>& out) {
+    CellGrid(balls, max_gap).pairs(out);
 }
 
 std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell) {

@@ -55,7 +55,7 @@ void Simulation::refresh() {
 
 bool Simulation::needs_rebuild() const {
     const double half2 = 0.25 * skin_ * skin_;
-    if (max_ball_move2_ > half2) return true;
+    if (max_move_excess_ > 0.0) return true;
     for (std::size_t w = 0; w < walls.size(); ++w)
         if ((walls[w].displacement - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
     return false;
@@ -66,7 +66,8 @@ void Simulation::rebuild_neighbours() {
     // Ball-ball candidates: every pair within the skin. Both lists are sorted by (i, j), so
     // one merge carries each surviving contact's shear history over.
     std::vector<std::pair<int, int>> pairs;
-    find_pairs(balls, skin_, pairs);
+    const CellGrid grid(balls, skin_);
+    grid.pairs(pairs);
     {
         // Bonded pairs keep their linear contact in the bond arrays: leave them out here.
         // Both lists are sorted by (i, j), so one merge finds them.
@@ -128,11 +129,49 @@ void Simulation::rebuild_neighbours() {
     }
     wall_contacts = std::move(wnext);
     index_wall_contacts();
+    set_move_limits(grid);
 
     x_at_rebuild_ = balls.x;
     wall_disp_at_rebuild_.clear();
     for (const Wall& w : walls) wall_disp_at_rebuild_.push_back(w.displacement);
-    max_ball_move2_ = 0.0;
+    max_move_excess_ = 0.0;
+}
+
+// The Verlet criterion, per ball. A pair that is not a candidate had a gap g > skin at the
+// rebuild, and it can close only after the two balls have moved |dx_i| + |dx_j| >= g in all.
+// Ball b may move up to half its own clearance c_b (a lower bound on its gap to every ball it
+// has no candidate or bond with, c_b >= skin) before the next rebuild: then |dx_i| + |dx_j| <
+// (c_i + c_j) / 2 <= max(c_i, c_j) <= g. For most balls c_b is the skin, the textbook "half the
+// skin". A ball with no candidate at all (debris flying off the grain, at ~10 m/s in the
+// knife-edge cases) gets its actual clearance: otherwise it calls for a rebuild every few tens
+// of steps while nothing is near it. Walls move at most skin/2 between rebuilds
+// (needs_rebuild), so a ball w_b from the nearest wall may move w_b - skin/2, i.e. c_b is
+// capped at 2 w_b - skin.
+void Simulation::set_move_limits(const CellGrid& grid) {
+    const int n = balls.size();
+    const double half = 0.5 * skin_;
+    move_limit2_.assign(n, half * half);
+    std::vector<std::uint8_t> has_candidate(n, 0);
+    for (int c = 0; c < contacts.size(); ++c) has_candidate[contacts.i[c]] = has_candidate[contacts.j[c]] = 1;
+    for (int c = 0; c < wall_contacts.size(); ++c) has_candidate[wall_contacts.ball[c]] = 1;
+    // How far to look: a few cells around the ball, and out to the grid if it is outside.
+    const double look = 4.0 * (2.0 * (n > 0 ? balls.radius.maxCoeff() : 0.0) + skin_);
+    std::vector<int> partners;
+    for (int b = 0; b < n; ++b) {
+        if (has_candidate[b]) continue;
+        // Its bonded pairs are computed every step whatever their distance: not in the bound.
+        partners.clear();
+        for (int e = bond_inc_.start_j[b]; e < bond_inc_.start_j[b + 1]; ++e)
+            partners.push_back(bonds.i[bond_inc_.as_j[e]]);
+        for (int p = bond_inc_.start_i[b]; p < bond_inc_.start_i[b + 1]; ++p)
+            partners.push_back(bonds.j[p]);
+        double c = grid.clearance(b, look + grid.outside_distance(b), [&](int j) {
+            return std::find(partners.begin(), partners.end(), j) != partners.end();
+        });
+        for (const Wall& w : walls)
+            c = std::min(c, 2.0 * (wall_proximity(w, balls.x.col(b)).distance - balls.radius[b]) - skin_);
+        if (c > skin_) move_limit2_[b] = 0.25 * c * c;
+    }
 }
 
 void Simulation::index_wall_contacts() {
@@ -352,7 +391,7 @@ void Simulation::save_state(StateWriter& w) const {
     Eigen::Matrix3Xd wall_disp(3, static_cast<Eigen::Index>(wall_disp_at_rebuild_.size()));
     for (std::size_t k = 0; k < wall_disp_at_rebuild_.size(); ++k) wall_disp.col(k) = wall_disp_at_rebuild_[k];
     w.mat(wall_disp);
-    w.pod(max_ball_move2_), w.pod(ke_max_), w.pod<std::int32_t>(growth_streak_);
+    w.vec(move_limit2_), w.pod(max_move_excess_), w.pod(ke_max_), w.pod<std::int32_t>(growth_streak_);
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -389,7 +428,8 @@ void Simulation::load_state(StateReader& r) {
     r.mat(wall_disp);
     wall_disp_at_rebuild_.clear();
     for (Eigen::Index k = 0; k < wall_disp.cols(); ++k) wall_disp_at_rebuild_.push_back(wall_disp.col(k));
-    max_ball_move2_ = r.pod<double>(), ke_max_ = r.pod<double>(), growth_streak_ = r.pod<std::int32_t>();
+    r.vec(move_limit2_);
+    max_move_excess_ = r.pod<double>(), ke_max_ = r.pod<double>(), growth_streak_ = r.pod<std::int32_t>();
     // Consistency, then the derived per-pair scratch and incidence lists.
     const int n = balls.size();
     auto pairs_ok = [n](const std::vector<int>& a, const std::vector<int>& b) {
@@ -400,6 +440,7 @@ void Simulation::load_state(StateReader& r) {
     };
     if (!pairs_ok(contacts.i, contacts.j) || !pairs_ok(bonds.i, bonds.j) ||
         contacts.fs.cols() != contacts.size() || x_at_rebuild_.cols() != n ||
+        static_cast<int>(move_limit2_.size()) != n ||
         wall_disp_at_rebuild_.size() != walls.size())
         r.fail("pair lists and ball counts disagree");
     for (std::size_t k = 0; k < wall_contacts.wall.size(); ++k)

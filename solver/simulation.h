@@ -111,6 +111,8 @@ struct StageTimes {
     std::array<double, kCount> seconds{};
 };
 
+class CellGrid;
+
 class Simulation {
 public:
     Simulation(Particles balls, Bonds bonds, std::vector<WallDef> walls, Material material,
@@ -183,13 +185,18 @@ private:
     void update_direct(int threads);
     /// wall_inc_ and wall_load_ for the current wall_contacts.
     void index_wall_contacts();
+    /// move_limit2_ for the lists just built from `grid` (simulation.cpp).
+    void set_move_limits(const CellGrid& grid);
 
     double dt_ = 0.0, critical_dt_ = 0.0;
     double skin_ = 0.0;
     int rebuilds_ = 0;
     Eigen::Matrix3Xd x_at_rebuild_;
     std::vector<Vec3> wall_disp_at_rebuild_;
-    double max_ball_move2_ = 0.0;  ///< largest squared move since rebuild (updated by the integration)
+    /// Per ball, the squared move since the rebuild that calls for the next one [m^2]: (skin/2)^2,
+    /// or more for a ball far from everything (rebuild_neighbours).
+    std::vector<double> move_limit2_;
+    double max_move_excess_ = 0.0;  ///< largest squared move less the ball's limit, or 0 (integration)
     bool finite_ = true;           ///< the last step's forces and positions were all finite
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled

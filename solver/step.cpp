@@ -70,6 +70,7 @@ void Simulation::run_stages() {
     std::vector<BondBreakEvent> broken;
     const BallMotion motion{balls.x.data(),        balls.v.data(),           balls.w.data(),
                             balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
+                            move_limit2_.data(),
                             balls.inv_mass.data(), balls.inv_inertia.data(), balls.mass.data(),
                             balls.inertia.data(),  balls.fixed.data()};
     // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
@@ -128,14 +129,14 @@ void Simulation::run_stages() {
         ++w.contacts;
     }
     // Maxima and "all finite" do not depend on the order they are combined in.
-    double max_move2 = max_ball_move2_, ke_max = 0.0;
+    double max_excess = max_move_excess_, ke_max = 0.0;
     bool finite = true;
     for (const BallMotionResult& r : motion_parts_) {
-        max_move2 = std::max(max_move2, r.max_move2);
+        max_excess = std::max(max_excess, r.max_excess);
         ke_max = std::max(ke_max, r.ke_max);
         finite = finite && r.finite;
     }
-    max_ball_move2_ = max_move2;
+    max_move_excess_ = max_excess;
     finite_ = finite;
     if (params.detect_instability) {
         ke_max *= 0.5;

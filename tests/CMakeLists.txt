@@ -7,6 +7,7 @@ add_executable(fragkit_tests
   solver/contact_law_test.cpp
   solver/dynamics_test.cpp
   solver/neighbors_test.cpp
+  solver/verlet_test.cpp
   run/case_test.cpp
   run/history_test.cpp
   run/run_test.cpp

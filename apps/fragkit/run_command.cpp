@@ -59,6 +59,7 @@ nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
                         {"bonds", s.bonds},
                         {"steps", s.steps},
                         {"dt_s", s.dt},
+                        {"neighbour_rebuilds", s.neighbour_rebuilds},
                         {"wall_seconds", s.wall_seconds},
                         {"stop_reason", s.stop_reason},
                         {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},

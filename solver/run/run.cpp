@@ -468,6 +468,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     for (const BondBreakEvent& e : sim.events)
         (e.mode == BondState::BrokenTensile ? sum.broken_tensile : sum.broken_shear)++;
     sum.steps = sim.step;
+    sum.neighbour_rebuilds = sim.neighbour_rebuilds();
     sum.dt = sim.dt();
     sum.mean_unbalanced_loading = loop.ubf_n ? loop.ubf_sum / loop.ubf_n : 0;
     sum.max_unbalanced_loading = loop.max_ubf;

@@ -46,6 +46,7 @@ struct RunSummary {
     double peak_load = 0, travel_at_peak = 0;
     int broken_tensile = 0, broken_shear = 0, balls = 0, bonds = 0;
     long steps = 0;
+    int neighbour_rebuilds = 0;  ///< since bond installation (settling included)
     double dt = 0, wall_seconds = 0, mean_unbalanced_loading = 0, max_unbalanced_loading = 0;
     std::vector<WallSummary> walls;
     PackingReport packing;
