@@ -18,6 +18,8 @@ template <bool kUniform>
 [[gnu::always_inline]] inline bool lanes(BondLanes& l, const BondLaneConstants& c) {
     const double dt = c.dt;
     const BondLaneSection u = l.section;
+    BondForceBlock& st = *l.state;
+    BondLoadBlock& out = *l.load;
     int failed = 0;
 #pragma omp simd reduction(| : failed)
     for (int k = 0; k < l.count; ++k) {
@@ -57,7 +59,7 @@ template <bool kUniform>
 
         // LinearContact::compute, which acts only when the balls touch (gap <= 0).
         const bool touching = gap <= 0.0;
-        double cfx = l.cfs[0][k], cfy = l.cfs[1][k], cfz = l.cfs[2][k];
+        double cfx = st.cfs[0][k], cfy = st.cfs[1][k], cfz = st.cfs[2][k];
         const double cdot = dot3(cfx, cfy, cfz, nx, ny, nz);  // rotate_into_plane
         cfx = (cfx - cdot * nx) - lin_ks * dusx;                // then fs -= ks dus
         cfy = (cfy - cdot * ny) - lin_ks * dusy;
@@ -75,8 +77,11 @@ template <bool kUniform>
         double fz = touching ? cfn * nz + cfz : 0.0;
 
         // ParallelBond::update.
-        double fsx = l.fs[0][k], fsy = l.fs[1][k], fsz = l.fs[2][k];
-        double mbx = l.mb[0][k], mby = l.mb[1][k], mbz = l.mb[2][k];
+        const double fn0 = st.fn[k], mt0 = st.mt[k];
+        const double fsx0 = st.fs[0][k], fsy0 = st.fs[1][k], fsz0 = st.fs[2][k];
+        const double mbx0 = st.mb[0][k], mby0 = st.mb[1][k], mbz0 = st.mb[2][k];
+        double fsx = fsx0, fsy = fsy0, fsz = fsz0;
+        double mbx = mbx0, mby = mby0, mbz = mbz0;
         const double sdot = dot3(fsx, fsy, fsz, nx, ny, nz);
         const double mdot = dot3(mbx, mby, mbz, nx, ny, nz);
         fsx = (fsx - sdot * nx) - ks_area * dusx;
@@ -85,8 +90,8 @@ template <bool kUniform>
         mbx = (mbx - mdot * nx) - kn_inertia * dtbx;
         mby = (mby - mdot * ny) - kn_inertia * dtby;
         mbz = (mbz - mdot * nz) - kn_inertia * dtbz;
-        const double fn = l.fn[k] + kn_area * dun;
-        const double mt = l.mt[k] - ks_polar * dtt;
+        const double fn = fn0 + kn_area * dun;
+        const double mt = mt0 - ks_polar * dtt;
 
         // ParallelBond::check.
         const double sigma_n = fn * inv_area;
@@ -113,23 +118,26 @@ template <bool kUniform>
 
         // A broken bond whose balls are apart: nothing at all (the scalar kernel's early exit).
         const bool apart = !intact & (d2 > (ri + rj) * (ri + rj));
-        l.cfn[k] = (touching & !apart) ? cfn : 0.0;
-        l.cfs[0][k] = apart ? 0.0 : cfx;
-        l.cfs[1][k] = apart ? 0.0 : cfy;
-        l.cfs[2][k] = apart ? 0.0 : cfz;
-        l.f[0][k] = apart ? 0.0 : fx;
-        l.f[1][k] = apart ? 0.0 : fy;
-        l.f[2][k] = apart ? 0.0 : fz;
-        l.ti[0][k] = apart ? 0.0 : -arm_i * nfx - mx;  // (x_c - x_i) x (-f_j) - m_j
-        l.ti[1][k] = apart ? 0.0 : -arm_i * nfy - my;
-        l.ti[2][k] = apart ? 0.0 : -arm_i * nfz - mz;
-        l.tj[0][k] = apart ? 0.0 : -arm_j * nfx + mx;  // (x_c - x_j) x f_j + m_j
-        l.tj[1][k] = apart ? 0.0 : -arm_j * nfy + my;
-        l.tj[2][k] = apart ? 0.0 : -arm_j * nfz + mz;
-        l.fn[k] = fn;
-        l.fs[0][k] = fsx, l.fs[1][k] = fsy, l.fs[2][k] = fsz;
-        l.mt[k] = mt;
-        l.mb[0][k] = mbx, l.mb[1][k] = mby, l.mb[2][k] = mbz;
+        st.cfn[k] = (touching & !apart) ? cfn : 0.0;
+        st.cfs[0][k] = apart ? 0.0 : cfx;
+        st.cfs[1][k] = apart ? 0.0 : cfy;
+        st.cfs[2][k] = apart ? 0.0 : cfz;
+        out.f[0][k] = apart ? 0.0 : fx;
+        out.f[1][k] = apart ? 0.0 : fy;
+        out.f[2][k] = apart ? 0.0 : fz;
+        out.ti[0][k] = apart ? 0.0 : -arm_i * nfx - mx;  // (x_c - x_i) x (-f_j) - m_j
+        out.ti[1][k] = apart ? 0.0 : -arm_i * nfy - my;
+        out.ti[2][k] = apart ? 0.0 : -arm_i * nfz - mz;
+        out.tj[0][k] = apart ? 0.0 : -arm_j * nfx + mx;  // (x_c - x_j) x f_j + m_j
+        out.tj[1][k] = apart ? 0.0 : -arm_j * nfy + my;
+        out.tj[2][k] = apart ? 0.0 : -arm_j * nfz + mz;
+        // A broken bond's forces stay as they are (cleared when it broke).
+        st.fn[k] = intact ? fn : fn0;
+        st.fs[0][k] = intact ? fsx : fsx0, st.fs[1][k] = intact ? fsy : fsy0;
+        st.fs[2][k] = intact ? fsz : fsz0;
+        st.mt[k] = intact ? mt : mt0;
+        st.mb[0][k] = intact ? mbx : mbx0, st.mb[1][k] = intact ? mby : mby0;
+        st.mb[2][k] = intact ? mbz : mbz0;
         const bool fails = intact & (tensile | shear);
         l.verdict[k] = !fails ? 0.0 : tensile ? 1.0 : 2.0;
         failed |= fails;

@@ -12,6 +12,7 @@
 // prints a state hash.
 #pragma once
 
+#include "bonds.h"
 #include "laws/linear_contact.h"
 #include "laws/parallel_bond.h"
 
@@ -36,8 +37,16 @@ struct BondLaneSection {
 BondLaneSection make_lane_section(const ParallelBond::Params& bp, const LinearContact::Params& cp,
                                   double ri, double rj);
 
+/// What a block of bonds puts on its balls, lane by lane (the kernel's results).
+struct BondLoadBlock {
+    static constexpr int kLanes = BondForceBlock::kLanes;
+    alignas(64) double f[3][kLanes];   ///< force on ball j (ball i gets -f) [N]
+    alignas(64) double ti[3][kLanes];  ///< torque on ball i [N m]
+    alignas(64) double tj[3][kLanes];  ///< torque on ball j [N m]
+};
+
 struct BondLanes {
-    static constexpr int kWidth = 32;
+    static constexpr int kWidth = BondForceBlock::kLanes;
     int count = 0;  ///< lanes in use, at most kWidth
 
     // Motion of the two balls at t.
@@ -56,15 +65,12 @@ struct BondLanes {
     alignas(64) double inv_area[kWidth], bend[kWidth], twist[kWidth];
     alignas(64) double lin_kn[kWidth], lin_ks[kWidth];
 
-    // State, updated in place: the linear contact's forces and the bond's (values at t - dt on
-    // entry, at t on return; a bond that fails keeps the values it failed under).
-    alignas(64) double cfn[kWidth], cfs[3][kWidth];
-    alignas(64) double fn[kWidth], fs[3][kWidth], mt[kWidth], mb[3][kWidth];
+    /// The block's forces, updated in place (values at t - dt on entry, at t on return; a bond
+    /// that fails keeps the values it failed under; a broken bond's are left as they are).
+    BondForceBlock* state = nullptr;
+    /// The block's loads on its balls, written.
+    BondLoadBlock* load = nullptr;
 
-    // Results.
-    alignas(64) double f[3][kWidth];   ///< force on ball j (ball i gets -f) [N]
-    alignas(64) double ti[3][kWidth];  ///< torque on ball i [N m]
-    alignas(64) double tj[3][kWidth];  ///< torque on ball j [N m]
     /// 0: holds (or was already broken), 1: fails in tension now, 2: fails in shear now. A lane
     /// that fails contributes its linear contact only, as the scalar kernel does; a broken
     /// bond's balls that are apart get a zero load and a cleared contact.

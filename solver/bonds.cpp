@@ -14,10 +14,8 @@ int Bonds::intact() const {
 void Bonds::reserve(int n) {
     i.reserve(n);
     j.reserve(n);
-    fn.reserve(n);
-    mt.reserve(n);
     state.reserve(n);
-    contact_fn.reserve(n);
+    forces.reserve((n + BondForceBlock::kLanes - 1) / BondForceBlock::kLanes);
 }
 
 void Bonds::add(int a, int b) {
@@ -25,24 +23,25 @@ void Bonds::add(int a, int b) {
     const int k = size();
     i.push_back(std::min(a, b));
     j.push_back(std::max(a, b));
-    fn.push_back(0.0);
-    mt.push_back(0.0);
     state.push_back(BondState::Intact);
-    contact_fn.push_back(0.0);
-    fs.conservativeResize(3, k + 1);
-    mb.conservativeResize(3, k + 1);
-    contact_fs.conservativeResize(3, k + 1);
-    fs.col(k).setZero();
-    mb.col(k).setZero();
-    contact_fs.col(k).setZero();
+    if (k % BondForceBlock::kLanes == 0) forces.push_back(BondForceBlock{});  // zeroed
 }
 
-void Bonds::clear_forces(int b) {
-    fn[b] = 0.0;
-    mt[b] = 0.0;
-    fs.col(b).setZero();
-    mb.col(b).setZero();
+void Bonds::store(int b, const ParallelBond::State& s) {
+    BondForceBlock& f = forces[b / BondForceBlock::kLanes];
+    const int k = lane(b);
+    f.fn[k] = s.fn;
+    f.mt[k] = s.mt;
+    for (int d = 0; d < 3; ++d) f.fs[d][k] = s.fs[d], f.mb[d][k] = s.mb[d];
 }
+
+void Bonds::set_contact(int b, double fn, const Vec3& fs) {
+    BondForceBlock& f = forces[b / BondForceBlock::kLanes];
+    f.cfn[lane(b)] = fn;
+    for (int d = 0; d < 3; ++d) f.cfs[d][lane(b)] = fs[d];
+}
+
+void Bonds::clear_forces(int b) { store(b, {0.0, Vec3::Zero(), 0.0, Vec3::Zero()}); }
 
 Bonds make_bonds(std::vector<int> i, std::vector<int> j) {
     FRAGKIT_ASSERT(i.size() == j.size());
@@ -50,13 +49,8 @@ Bonds make_bonds(std::vector<int> i, std::vector<int> j) {
     const int n = static_cast<int>(i.size());
     bonds.i = std::move(i);
     bonds.j = std::move(j);
-    bonds.fn.assign(n, 0.0);
-    bonds.mt.assign(n, 0.0);
     bonds.state.assign(n, BondState::Intact);
-    bonds.fs.setZero(3, n);
-    bonds.mb.setZero(3, n);
-    bonds.contact_fn.assign(n, 0.0);
-    bonds.contact_fs.setZero(3, n);
+    bonds.forces.assign((n + BondForceBlock::kLanes - 1) / BondForceBlock::kLanes, BondForceBlock{});
     return bonds;
 }
 

@@ -15,30 +15,50 @@ namespace fragkit {
 
 struct Particles;
 
+/// The forces of kLanes consecutive bonds, each component's lanes contiguous: the layout the
+/// vectorised bond kernel (bond_lanes.h) reads and updates in place, so a step does not copy
+/// the bonds' state in and out (that copying was a fifth of a step).
+struct BondForceBlock {
+    static constexpr int kLanes = 32;
+    alignas(64) double fn[kLanes];      ///< normal force, tension positive [N]
+    alignas(64) double fs[3][kLanes];   ///< shear force on ball j [N]
+    alignas(64) double mt[kLanes];      ///< twisting moment on ball j about the normal [N m]
+    alignas(64) double mb[3][kLanes];   ///< bending moment on ball j [N m]
+    // The pair's linear contact.
+    alignas(64) double cfn[kLanes];     ///< normal force, compression positive [N]
+    alignas(64) double cfs[3][kLanes];  ///< shear force on ball j [N]
+};
+
 struct Bonds {
     std::vector<int> i, j;         ///< the bonded pair, i < j
-    std::vector<double> fn;        ///< normal force, tension positive [N]
-    Eigen::Matrix3Xd fs;           ///< shear force on ball j [N]
-    std::vector<double> mt;        ///< twisting moment on ball j about the normal [N m]
-    Eigen::Matrix3Xd mb;           ///< bending moment on ball j [N m]
     std::vector<BondState> state;  ///< intact, or how it broke
-    // The pair's linear contact.
-    std::vector<double> contact_fn;  ///< normal force, compression positive [N]
-    Eigen::Matrix3Xd contact_fs;     ///< shear force on ball j [N]
+    /// Bond b's forces are lane b % kLanes of block b / kLanes (zero in the last block's unused
+    /// lanes). Read and write them through the accessors below.
+    std::vector<BondForceBlock> forces;
 
     int size() const { return static_cast<int>(i.size()); }
     int intact() const;
     void reserve(int n);
     void add(int a, int b);  ///< a new intact bond with zero force
 
-    ParallelBond::State load(int b) const { return {fn[b], fs.col(b), mt[b], mb.col(b)}; }
-    void store(int b, const ParallelBond::State& s) {
-        fn[b] = s.fn;
-        fs.col(b) = s.fs;
-        mt[b] = s.mt;
-        mb.col(b) = s.mb;
-    }
+    double fn(int b) const { return block(b).fn[lane(b)]; }
+    Vec3 fs(int b) const { return lane3(block(b).fs, b); }
+    double mt(int b) const { return block(b).mt[lane(b)]; }
+    Vec3 mb(int b) const { return lane3(block(b).mb, b); }
+    double contact_fn(int b) const { return block(b).cfn[lane(b)]; }
+    Vec3 contact_fs(int b) const { return lane3(block(b).cfs, b); }
+
+    ParallelBond::State load(int b) const { return {fn(b), fs(b), mt(b), mb(b)}; }
+    void store(int b, const ParallelBond::State& s);
+    void set_contact(int b, double fn, const Vec3& fs);
     void clear_forces(int b);
+
+private:
+    static int lane(int b) { return b % BondForceBlock::kLanes; }
+    const BondForceBlock& block(int b) const { return forces[b / BondForceBlock::kLanes]; }
+    static Vec3 lane3(const double (&a)[3][BondForceBlock::kLanes], int b) {
+        return {a[0][lane(b)], a[1][lane(b)], a[2][lane(b)]};
+    }
 };
 
 /// Intact bonds with zero forces on the pairs (i[k], j[k]), each i < j, sorted by (i, j).

@@ -42,7 +42,7 @@ Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> 
     for (int b = 1; b < bonds.size(); ++b)  // the contact list's merge relies on this order
         FRAGKIT_ASSERT(std::make_pair(bonds.i[b - 1], bonds.j[b - 1]) <
                        std::make_pair(bonds.i[b], bonds.j[b]));
-    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    bond_load_.assign(bonds.forces.size(), BondLoadBlock{});
     bond_inc_.build(balls.size(), bonds.i, bonds.j);
     direct_threads_ = 0;
     refresh();
@@ -272,9 +272,9 @@ double Simulation::elastic_energy() const {
     double e = 0.0;
     for (int k = 0; k < bonds.size(); ++k) {
         const double ri = balls.radius[bonds.i[k]], rj = balls.radius[bonds.j[k]];
-        if (bonds.contact_fn[k] > 0.0)
+        if (bonds.contact_fn(k) > 0.0)
             e += LinearContact::energy(
-                bonds.contact_fn[k], bonds.contact_fs.col(k),
+                bonds.contact_fn(k), bonds.contact_fs(k),
                 LinearContact::stiffness(material.contact, std::min(ri, rj), ri + rj));
         if (bonds.state[k] != BondState::Intact) continue;
         e += ParallelBond::energy(bonds.load(k),
@@ -298,9 +298,9 @@ double Simulation::elastic_energy() const {
 
 int Simulation::active_contacts() const {
     auto positive = [](double f) { return f > 0.0; };
-    return static_cast<int>(std::count_if(contacts.fn.begin(), contacts.fn.end(), positive) +
-                            std::count_if(bonds.contact_fn.begin(), bonds.contact_fn.end(),
-                                          positive));
+    int bonded = 0;
+    for (int k = 0; k < bonds.size(); ++k) bonded += positive(bonds.contact_fn(k));
+    return static_cast<int>(std::count_if(contacts.fn.begin(), contacts.fn.end(), positive)) + bonded;
 }
 
 double Simulation::unbalanced_force_ratio() const {
@@ -314,8 +314,8 @@ double Simulation::unbalanced_force_ratio() const {
     double contact = 0.0;
     int count = 0;
     for (int k = 0; k < bonds.size(); ++k) {
-        if (bonds.state[k] != BondState::Intact && bonds.contact_fn[k] == 0.0) continue;
-        contact += bond_load_[k].f_j.norm();
+        if (bonds.state[k] != BondState::Intact && bonds.contact_fn(k) == 0.0) continue;
+        contact += bond_force_on_j(k).norm();
         ++count;
     }
     for (int c = 0; c < contacts.size(); ++c) {
@@ -342,13 +342,22 @@ std::uint64_t Simulation::state_hash() const {
     mix_matrix(balls.x);
     mix_matrix(balls.v);
     mix_matrix(balls.w);
-    mix(bonds.fn.data(), sizeof(double) * bonds.fn.size());
-    mix(bonds.mt.data(), sizeof(double) * bonds.mt.size());
-    mix_matrix(bonds.fs);
-    mix_matrix(bonds.mb);
+    // The bonds' forces bond by bond, as they were laid out before the blocks (so hashes from
+    // earlier builds compare).
+    const int nb = bonds.size();
+    std::vector<double> fn(nb), mt(nb), cfn(nb);
+    Eigen::Matrix3Xd fs(3, nb), mb(3, nb), cfs(3, nb);
+    for (int k = 0; k < nb; ++k) {
+        fn[k] = bonds.fn(k), mt[k] = bonds.mt(k), cfn[k] = bonds.contact_fn(k);
+        fs.col(k) = bonds.fs(k), mb.col(k) = bonds.mb(k), cfs.col(k) = bonds.contact_fs(k);
+    }
+    mix(fn.data(), sizeof(double) * nb);
+    mix(mt.data(), sizeof(double) * nb);
+    mix_matrix(fs);
+    mix_matrix(mb);
     mix(bonds.state.data(), bonds.state.size());
-    mix(bonds.contact_fn.data(), sizeof(double) * bonds.contact_fn.size());
-    mix_matrix(bonds.contact_fs);
+    mix(cfn.data(), sizeof(double) * nb);
+    mix_matrix(cfs);
     mix(contacts.fn.data(), sizeof(double) * contacts.fn.size());
     mix_matrix(contacts.fs);
     mix(&step, sizeof step);
@@ -366,8 +375,7 @@ void Simulation::save_state(StateWriter& w) const {
     w.mat(balls.x), w.mat(balls.v), w.mat(balls.w), w.mat(balls.f), w.mat(balls.t);
     w.mat(balls.radius), w.mat(balls.inv_mass), w.mat(balls.inv_inertia), w.mat(balls.mass);
     w.mat(balls.inertia), w.vec(balls.fixed), w.mat(balls.f_ext);
-    w.vec(bonds.i), w.vec(bonds.j), w.vec(bonds.fn), w.mat(bonds.fs), w.vec(bonds.mt);
-    w.mat(bonds.mb), w.vec(bonds.state), w.vec(bonds.contact_fn), w.mat(bonds.contact_fs);
+    w.vec(bonds.i), w.vec(bonds.j), w.vec(bonds.state), w.vec(bonds.forces);
     for (const Wall& wall : walls) {
         w.pod(wall.displacement.x()), w.pod(wall.displacement.y()), w.pod(wall.displacement.z());
         w.pod(wall.force.x()), w.pod(wall.force.y()), w.pod(wall.force.z());
@@ -401,8 +409,7 @@ void Simulation::load_state(StateReader& r) {
     r.mat(balls.x), r.mat(balls.v), r.mat(balls.w), r.mat(balls.f), r.mat(balls.t);
     r.mat(balls.radius), r.mat(balls.inv_mass), r.mat(balls.inv_inertia), r.mat(balls.mass);
     r.mat(balls.inertia), r.vec(balls.fixed), r.mat(balls.f_ext);
-    r.vec(bonds.i), r.vec(bonds.j), r.vec(bonds.fn), r.mat(bonds.fs), r.vec(bonds.mt);
-    r.mat(bonds.mb), r.vec(bonds.state), r.vec(bonds.contact_fn), r.mat(bonds.contact_fs);
+    r.vec(bonds.i), r.vec(bonds.j), r.vec(bonds.state), r.vec(bonds.forces);
     for (Wall& wall : walls) {
         for (int d = 0; d < 3; ++d) wall.displacement[d] = r.pod<double>();
         for (int d = 0; d < 3; ++d) wall.force[d] = r.pod<double>();
@@ -439,6 +446,8 @@ void Simulation::load_state(StateReader& r) {
         return true;
     };
     if (!pairs_ok(contacts.i, contacts.j) || !pairs_ok(bonds.i, bonds.j) ||
+        bonds.state.size() != bonds.i.size() ||
+        bonds.forces.size() != (bonds.i.size() + BondForceBlock::kLanes - 1) / BondForceBlock::kLanes ||
         contacts.fs.cols() != contacts.size() || x_at_rebuild_.cols() != n ||
         static_cast<int>(move_limit2_.size()) != n ||
         wall_disp_at_rebuild_.size() != walls.size())
@@ -450,7 +459,7 @@ void Simulation::load_state(StateReader& r) {
     contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     contact_inc_.build(n, contacts.i, contacts.j);
     direct_threads_ = 0;
-    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    bond_load_.assign(bonds.forces.size(), BondLoadBlock{});
     bond_inc_.build(n, bonds.i, bonds.j);
     index_wall_contacts();
     finite_ = true;
@@ -459,6 +468,12 @@ void Simulation::load_state(StateReader& r) {
 }  // namespace fragkit
 
 namespace fragkit {
+
+Vec3 Simulation::bond_force_on_j(int k) const {
+    const BondLoadBlock& l = bond_load_[k / BondLoadBlock::kLanes];
+    const int lane = k % BondLoadBlock::kLanes;
+    return {l.f[0][lane], l.f[1][lane], l.f[2][lane]};
+}
 
 Eigen::Matrix3d Simulation::average_stress(const Vec3& centre, double radius) const {
     Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -475,7 +490,7 @@ Eigen::Matrix3d Simulation::average_stress(const Vec3& centre, double radius) co
         if (in_j) s += (xc - balls.x.col(j)) * f_j.transpose();
         if (in_i) s -= (xc - balls.x.col(i)) * f_j.transpose();
     };
-    for (int b = 0; b < bonds.size(); ++b) add_pair(bonds.i[b], bonds.j[b], bond_load_[b].f_j);
+    for (int b = 0; b < bonds.size(); ++b) add_pair(bonds.i[b], bonds.j[b], bond_force_on_j(b));
     for (int c = 0; c < contacts.size(); ++c) add_pair(contacts.i[c], contacts.j[c], contact_load_[c].f_j);
     for (int c = 0; c < wall_contacts.size(); ++c) {
         const int b = wall_contacts.ball[c];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ball_motion.h"
+#include "bond_lanes.h"
 #include "bonds.h"
 #include "events.h"
 #include "particles.h"
@@ -200,7 +201,9 @@ private:
     bool finite_ = true;           ///< the last step's forces and positions were all finite
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
-    std::vector<PairLoad> bond_load_, contact_load_;
+    std::vector<BondLoadBlock> bond_load_;  ///< per block of bonds (bond_lanes.h)
+    std::vector<PairLoad> contact_load_;
+    Vec3 bond_force_on_j(int k) const;  ///< bond k's load on its ball j at the last step [N]
     Incidence bond_inc_, contact_inc_;
     struct WallLoad {
         Vec3 f, t;  ///< force and torque on the ball [N], [N m]

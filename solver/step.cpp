@@ -26,6 +26,9 @@ double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Lane k of a block's 3-vector.
+Vec3 lane3(const double (&a)[3][BondLoadBlock::kLanes], int k) { return {a[0][k], a[1][k], a[2][k]}; }
+
 }  // namespace
 
 std::uint32_t Simulation::advance(long steps) {
@@ -198,7 +201,6 @@ void Simulation::update_direct(int threads) {
 
 void Simulation::bond_pass(int t, int threads, bool uniform,
                            std::vector<BondBreakEvent>& broken) {
-    static_assert(sizeof(PairLoad) == 9 * sizeof(double), "PairLoad is written as nine doubles");
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
     const double tan_phi = std::tan(bp.friction_angle);
@@ -214,14 +216,7 @@ void Simulation::bond_pass(int t, int threads, bool uniform,
     const double* x = balls.x.data();
     const double* v = balls.v.data();
     const double* w = balls.w.data();
-    double* fn = bonds.fn.data();
-    double* mt = bonds.mt.data();
-    double* fs = bonds.fs.data();
-    double* mb = bonds.mb.data();
-    double* cfn = bonds.contact_fn.data();
-    double* cfs = bonds.contact_fs.data();
     const BondState* state = bonds.state.data();
-    PairLoad* load = bond_load_.data();
     double* ball_f = balls.f.data();
     double* ball_t = balls.t.data();
     const std::uint8_t* direct = direct_.data();
@@ -234,19 +229,17 @@ void Simulation::bond_pass(int t, int threads, bool uniform,
     for (int blk = blk_lo; blk < blk_hi; ++blk) {
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
-        // Stage the block lane by lane.
+        lanes.state = &bonds.forces[blk];
+        lanes.load = &bond_load_[blk];
+        // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
             for (int d = 0; d < 3; ++d) {
                 lanes.xi[d][k] = x[3 * i + d], lanes.xj[d][k] = x[3 * j + d];
                 lanes.vi[d][k] = v[3 * i + d], lanes.vj[d][k] = v[3 * j + d];
                 lanes.wi[d][k] = w[3 * i + d], lanes.wj[d][k] = w[3 * j + d];
-                lanes.cfs[d][k] = cfs[3 * b + d];
-                lanes.fs[d][k] = fs[3 * b + d];
-                lanes.mb[d][k] = mb[3 * b + d];
             }
             lanes.intact[k] = state[b] == BondState::Intact ? 1.0 : 0.0;
-            lanes.fn[k] = fn[b], lanes.mt[k] = mt[b];
             if (!uniform) {
                 const double ri = radius[i], rj = radius[j];
                 if (ri != mixed.ri || rj != mixed.rj) mixed = make_lane_section(bp, cp, ri, rj);
@@ -255,37 +248,21 @@ void Simulation::bond_pass(int t, int threads, bool uniform,
             }
         }
         const bool any_fails = compute_bond_lanes(lanes, constants);
-        // Write back the loads, the contact's state, and the bond's if it is intact.
+        // Direct sums, as the gather would form them: ball i gets -f_j and t_i, j gets f_j and
+        // t_j.
+        const BondLoadBlock& out = *lanes.load;
         for (int k = 0; k < lanes.count; ++k) {
-            const int b = b0 + k;
-            double* out = load[b].f_j.data();  // PairLoad is nine doubles: f_j, t_i, t_j
-            for (int d = 0; d < 3; ++d) {
-                out[d] = lanes.f[d][k];
-                out[3 + d] = lanes.ti[d][k];
-                out[6 + d] = lanes.tj[d][k];
-                cfs[3 * b + d] = lanes.cfs[d][k];
-            }
-            cfn[b] = lanes.cfn[k];
-            // Direct sums, as the gather would form them: ball i gets -f_j and t_i, j gets
-            // f_j and t_j.
-            const int i = bi[b], j = bj[b];
+            const int b = b0 + k, i = bi[b], j = bj[b];
             if (direct[i])
                 for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * i + d] -= lanes.f[d][k];
-                    ball_t[3 * i + d] += lanes.ti[d][k];
+                    ball_f[3 * i + d] -= out.f[d][k];
+                    ball_t[3 * i + d] += out.ti[d][k];
                 }
             if (direct[j])
                 for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * j + d] += lanes.f[d][k];
-                    ball_t[3 * j + d] += lanes.tj[d][k];
+                    ball_f[3 * j + d] += out.f[d][k];
+                    ball_t[3 * j + d] += out.tj[d][k];
                 }
-            if (lanes.intact[k] == 0.0) continue;
-            fn[b] = lanes.fn[k];
-            mt[b] = lanes.mt[k];
-            for (int d = 0; d < 3; ++d) {
-                fs[3 * b + d] = lanes.fs[d][k];
-                mb[3 * b + d] = lanes.mb[d][k];
-            }
         }
         if (!any_fails) continue;
         for (int k = 0; k < lanes.count; ++k) {
@@ -389,18 +366,28 @@ void Simulation::finish_balls(int b_lo, int b_hi) {
     for (int b = b_lo; b < b_hi; ++b) {
         if (!direct_[b]) {
             Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-            for (const Incidence* inc : {&bond_inc_, &contact_inc_}) {
-                const std::vector<PairLoad>& load = inc == &bond_inc_ ? bond_load_ : contact_load_;
-                for (int e = inc->start_j[b]; e < inc->start_j[b + 1]; ++e) {
-                    const PairLoad& l = load[inc->as_j[e]];
-                    f += l.f_j;
-                    t += l.t_j;
-                }
-                for (int p = inc->start_i[b]; p < inc->start_i[b + 1]; ++p) {
-                    const PairLoad& l = load[p];
-                    f -= l.f_j;
-                    t += l.t_i;
-                }
+            // Bonds first, then ball contacts, each in pair order (the direct sums' order).
+            constexpr int kLanes = BondLoadBlock::kLanes;
+            for (int e = bond_inc_.start_j[b]; e < bond_inc_.start_j[b + 1]; ++e) {
+                const int p = bond_inc_.as_j[e];
+                const BondLoadBlock& l = bond_load_[p / kLanes];
+                f += lane3(l.f, p % kLanes);
+                t += lane3(l.tj, p % kLanes);
+            }
+            for (int p = bond_inc_.start_i[b]; p < bond_inc_.start_i[b + 1]; ++p) {
+                const BondLoadBlock& l = bond_load_[p / kLanes];
+                f -= lane3(l.f, p % kLanes);
+                t += lane3(l.ti, p % kLanes);
+            }
+            for (int e = contact_inc_.start_j[b]; e < contact_inc_.start_j[b + 1]; ++e) {
+                const PairLoad& l = contact_load_[contact_inc_.as_j[e]];
+                f += l.f_j;
+                t += l.t_j;
+            }
+            for (int p = contact_inc_.start_i[b]; p < contact_inc_.start_i[b + 1]; ++p) {
+                const PairLoad& l = contact_load_[p];
+                f -= l.f_j;
+                t += l.t_i;
             }
             balls.f.col(b) = f;
             balls.t.col(b) = t;

@@ -91,6 +91,10 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
     };
 
     BondLanes lanes;
+    BondForceBlock forces{};
+    BondLoadBlock loads{};
+    lanes.state = &forces;
+    lanes.load = &loads;
     lanes.count = BondLanes::kWidth;
     lanes.uniform = !mixed;
     const double r0 = 1.5e-3;
@@ -128,12 +132,12 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
             lanes.xi[d][k] = b.xi[d], lanes.xj[d][k] = b.xj[d];
             lanes.vi[d][k] = b.vi[d], lanes.vj[d][k] = b.vj[d];
             lanes.wi[d][k] = b.wi[d], lanes.wj[d][k] = b.wj[d];
-            lanes.cfs[d][k] = b.cfs[d];
-            lanes.fs[d][k] = b.st.fs[d], lanes.mb[d][k] = b.st.mb[d];
+            forces.cfs[d][k] = b.cfs[d];
+            forces.fs[d][k] = b.st.fs[d], forces.mb[d][k] = b.st.mb[d];
         }
         lanes.ri[k] = b.ri, lanes.rj[k] = b.rj;
         lanes.intact[k] = b.intact ? 1.0 : 0.0;
-        lanes.fn[k] = b.st.fn, lanes.mt[k] = b.st.mt;
+        forces.fn[k] = b.st.fn, forces.mt[k] = b.st.mt;
         if (mixed) lanes.set_lane_section(k, make_lane_section(bp, cp, b.ri, b.rj));
     }
     const BondLaneConstants c{dt, cp.friction, bp.tensile_strength, bp.cohesion,
@@ -152,27 +156,33 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
         const Scalar s = scalar_bond(b.xi, b.xj, b.vi, b.vj, b.wi, b.wj, b.ri, b.rj, dt, b.intact,
                                      b.cfs, b.st, bp, cp);
         for (int d = 0; d < 3; ++d) {
-            expect_same(lanes.f[d][k], s.f[d], "force", k);
-            expect_same(lanes.ti[d][k], s.ti[d], "torque i", k);
-            expect_same(lanes.tj[d][k], s.tj[d], "torque j", k);
-            expect_same(lanes.cfs[d][k], s.cfs[d], "contact shear", k);
+            expect_same(loads.f[d][k], s.f[d], "force", k);
+            expect_same(loads.ti[d][k], s.ti[d], "torque i", k);
+            expect_same(loads.tj[d][k], s.tj[d], "torque j", k);
+            expect_same(forces.cfs[d][k], s.cfs[d], "contact shear", k);
         }
-        expect_same(lanes.cfn[k], s.cfn, "contact normal", k);
+        expect_same(forces.cfn[k], s.cfn, "contact normal", k);
         const double want = s.verdict == BondState::BrokenTensile ? 1.0
                             : s.verdict == BondState::BrokenShear ? 2.0
                                                                    : 0.0;
         EXPECT_EQ(lanes.verdict[k], want) << "verdict lane " << k;
         any_scalar = any_scalar || want != 0.0;
         if (b.intact) {  // the bond's own state, as the caller stores it
-            expect_same(lanes.fn[k], s.st.fn, "bond normal", k);
-            expect_same(lanes.mt[k], s.st.mt, "bond twist", k);
+            expect_same(forces.fn[k], s.st.fn, "bond normal", k);
+            expect_same(forces.mt[k], s.st.mt, "bond twist", k);
             for (int d = 0; d < 3; ++d) {
-                expect_same(lanes.fs[d][k], s.st.fs[d], "bond shear", k);
-                expect_same(lanes.mb[d][k], s.st.mb[d], "bond bending", k);
+                expect_same(forces.fs[d][k], s.st.fs[d], "bond shear", k);
+                expect_same(forces.mb[d][k], s.st.mb[d], "bond bending", k);
             }
             holding += want == 0.0;
-        } else if ((b.xj - b.xi).norm() > b.ri + b.rj) {
-            ++apart;
+        } else {  // a broken bond's forces are left as they were
+            expect_same(forces.fn[k], b.st.fn, "broken bond normal", k);
+            expect_same(forces.mt[k], b.st.mt, "broken bond twist", k);
+            for (int d = 0; d < 3; ++d) {
+                expect_same(forces.fs[d][k], b.st.fs[d], "broken bond shear", k);
+                expect_same(forces.mb[d][k], b.st.mb[d], "broken bond bending", k);
+            }
+            if ((b.xj - b.xi).norm() > b.ri + b.rj) ++apart;
         }
         tensile += want == 1.0;
         shear += want == 2.0;

@@ -57,7 +57,7 @@ TEST(ParallelBond, TensionStiffnessAndTensileFailure) {
     // Each step's increment is v dt (PFC: from the half-step velocity), and positions moved
     // once per step, so after s steps the bond has seen exactly the opening so far.
     EXPECT_NEAR(opening, v * dt * 100, 1e-13);
-    EXPECT_NEAR(sim.bonds.fn[0], sec.kn * sec.area * opening, 1e-9 * sec.kn * sec.area * opening);
+    EXPECT_NEAR(sim.bonds.fn(0), sec.kn * sec.area * opening, 1e-9 * sec.kn * sec.area * opening);
     // Run to failure: it must break in tension when Fn/A reaches sigma_c. One step adds
     // kn_b v dt = 233 Pa of stress, so the stress at failure lies within 2e-4 of sigma_c,
     // far inside the 0.5% the issue asks for.
@@ -73,14 +73,14 @@ TEST(ParallelBond, TensionStiffnessAndTensileFailure) {
     const double open_at_break = v * dt * static_cast<double>(e.step + 1);
     EXPECT_NEAR(open_at_break, expected_open, 0.005 * expected_open);
     EXPECT_EQ(sim.bonds.state[0], BondState::BrokenTensile);
-    EXPECT_EQ(sim.bonds.fn[0], 0.0);
+    EXPECT_EQ(sim.bonds.fn(0), 0.0);
     EXPECT_EQ(e.ball_i, 0);
     EXPECT_EQ(e.ball_j, 1);
     EXPECT_NEAR(e.normal.x(), 1.0, 1e-12);
     // Gone for good: closing the pair again gives no bond force.
     sim.balls.v.col(1) = Vec3(-v, 0, 0);
     ASSERT_EQ(sim.advance(10), kStepOk);
-    EXPECT_EQ(sim.bonds.fn[0], 0.0);
+    EXPECT_EQ(sim.bonds.fn(0), 0.0);
     EXPECT_EQ(sim.events.size(), 1u);
 }
 
@@ -91,7 +91,7 @@ TEST(ParallelBond, ShearFailureAtCohesion) {
     ASSERT_EQ(sim.advance(200), kStepOk);
     // Small shear: Fs = ks_b A us; the geometric opening us^2/(2L) is 1e-5 of us here.
     const double us = v * dt * sim.step;
-    EXPECT_NEAR(sim.bonds.fs.col(0).norm(), sec.ks * sec.area * us, 1e-4 * sec.ks * sec.area * us);
+    EXPECT_NEAR(sim.bonds.fs(0).norm(), sec.ks * sec.area * us, 1e-4 * sec.ks * sec.area * us);
     while (sim.events.empty() && sim.step < 1000000) ASSERT_EQ(sim.advance(1), kStepOk);
     ASSERT_EQ(sim.events.size(), 1u);
     const BondBreakEvent& e = sim.events[0];
@@ -129,9 +129,9 @@ TEST(ParallelBond, BendingStiffnessAndFailure) {
         prescribed_pair(m, Vec3::Zero(), Vec3(0, 0, -w), Vec3(0, 0, w), dt);
     ASSERT_EQ(sim.advance(100), kStepOk);
     const double theta = 2 * w * dt * sim.step;
-    EXPECT_NEAR(sim.bonds.mb.col(0).norm(), sec.kn * sec.inertia * theta,
+    EXPECT_NEAR(sim.bonds.mb(0).norm(), sec.kn * sec.inertia * theta,
                 1e-9 * sec.kn * sec.inertia * theta);
-    EXPECT_NEAR(sim.bonds.fs.col(0).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(sim.bonds.fs(0).norm(), 0.0, 1e-12);
     while (sim.events.empty() && sim.step < 1000000) ASSERT_EQ(sim.advance(1), kStepOk);
     const BondBreakEvent& e = sim.events.at(0);
     EXPECT_EQ(e.mode, BondState::BrokenTensile);
@@ -148,9 +148,9 @@ TEST(ParallelBond, TwistStiffnessAndFailure) {
         prescribed_pair(m, Vec3::Zero(), Vec3(-w, 0, 0), Vec3(w, 0, 0), dt);
     ASSERT_EQ(sim.advance(100), kStepOk);
     const double theta = 2 * w * dt * sim.step;
-    EXPECT_NEAR(std::abs(sim.bonds.mt[0]), sec.ks * sec.polar * theta,
+    EXPECT_NEAR(std::abs(sim.bonds.mt(0)), sec.ks * sec.polar * theta,
                 1e-9 * sec.ks * sec.polar * theta);
-    EXPECT_LT(sim.bonds.mt[0], 0.0);  // it resists the twist
+    EXPECT_LT(sim.bonds.mt(0), 0.0);  // it resists the twist
     while (sim.events.empty() && sim.step < 1000000) ASSERT_EQ(sim.advance(1), kStepOk);
     const BondBreakEvent& e = sim.events.at(0);
     EXPECT_EQ(e.mode, BondState::BrokenShear);
