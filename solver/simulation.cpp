@@ -55,7 +55,7 @@ void Simulation::refresh() {
 
 bool Simulation::needs_rebuild() const {
     const double half2 = 0.25 * skin_ * skin_;
-    if (max_move_excess_ > 0.0) return true;
+    if (max_move_excess_ > 0.0 || groups_need_rebuild()) return true;
     for (std::size_t w = 0; w < walls.size(); ++w)
         if ((walls[w].displacement - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
     return false;
@@ -137,41 +137,145 @@ void Simulation::rebuild_neighbours() {
     max_move_excess_ = 0.0;
 }
 
-// The Verlet criterion, per ball. A pair that is not a candidate had a gap g > skin at the
-// rebuild, and it can close only after the two balls have moved |dx_i| + |dx_j| >= g in all.
-// Ball b may move up to half its own clearance c_b (a lower bound on its gap to every ball it
-// has no candidate or bond with, c_b >= skin) before the next rebuild: then |dx_i| + |dx_j| <
-// (c_i + c_j) / 2 <= max(c_i, c_j) <= g. For most balls c_b is the skin, the textbook "half the
-// skin". A ball with no candidate at all (debris flying off the grain, at ~10 m/s in the
-// knife-edge cases) gets its actual clearance: otherwise it calls for a rebuild every few tens
-// of steps while nothing is near it. Walls move at most skin/2 between rebuilds
-// (needs_rebuild), so a ball w_b from the nearest wall may move w_b - skin/2, i.e. c_b is
-// capped at 2 w_b - skin.
+// The Verlet criterion. A pair that is not a candidate had a gap g > skin at the rebuild; its
+// gap has closed by at most |dx_i - dx_j| since, so no contact can be missed while that stays
+// below g. The textbook bound |dx_i - dx_j| <= |dx_i| + |dx_j| < skin (each ball within half
+// the skin) holds for the bulk of the grain. Small groups of balls flying free (debris at
+// ~10 m/s in the knife-edge study cases; two- and three-ball chips squeezed out along the
+// platens at 3-6 m/s in the Brazilian one) would then call for a rebuild every few tens of
+// steps while nothing is near them, so they are watched as groups instead. A group is a
+// connected set of balls (intact bonds and candidates) of at most kMaxGroup balls, whose
+// clearance c (a lower bound on the gap from any member to any ball outside it that it has no
+// bond with, c > skin) is measured at the rebuild. With a its first member and
+// s = max |dx_i - dx_a| over its members, the group needs no rebuild while
+//   s <= skin / 2   (pairs inside: |dx_i - dx_j| <= 2 s <= skin < g), and
+//   |dx_a| + s <= c / 2   (each member moved at most c / 2, and every ball outside at most
+//                          half its own c' (the skin for the bulk), so |dx_i| + |dx_j| <=
+//                          (c + c') / 2 <= max(c, c') <= g).
+// A group may instead keep every member within half the skin, as the bulk does: either bound
+// serves for the pairs above, so a rebuild is due only when both fail. Broken bonds and wall
+// candidates are computed every step whatever their distance and need no bound. Walls move at
+// most skin/2 between rebuilds (needs_rebuild), so for a group w from the nearest curved wall
+// it is no candidate of, c is capped at 2 w - skin (then c / 2 + skin / 2 <= w). A flat plate's
+// gap closes only by the move along its normal n: with w the members' smallest gap to it, the
+// group also needs -n . dx_a + s <= w - skin / 2, so a chip sliding along a platen is not held
+// to the textbook limit by the plate beside it.
+namespace {
+constexpr int kMaxGroup = 32;
+}
+
 void Simulation::set_move_limits(const CellGrid& grid) {
     const int n = balls.size();
     const double half = 0.5 * skin_;
     move_limit2_.assign(n, half * half);
-    std::vector<std::uint8_t> has_candidate(n, 0);
-    for (int c = 0; c < contacts.size(); ++c) has_candidate[contacts.i[c]] = has_candidate[contacts.j[c]] = 1;
-    for (int c = 0; c < wall_contacts.size(); ++c) has_candidate[wall_contacts.ball[c]] = 1;
-    // How far to look: a few cells around the ball, and out to the grid if it is outside.
+    groups_.clear();
+    group_members_.clear();
+    group_planes_.clear();
+    // Connected sets of bonds and candidates (union-find with path halving).
+    std::vector<int> parent(n);
+    for (int b = 0; b < n; ++b) parent[b] = b;
+    auto find = [&](int b) {
+        while (parent[b] != b) b = parent[b] = parent[parent[b]];
+        return b;
+    };
+    auto unite = [&](int a, int b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    };
+    // Intact bonds hold a chip together. A broken bond's pair is computed every step whatever
+    // its distance (bonds.h), so it needs no watching: it does not join its balls, and the
+    // clearance below looks past it, or a chip would stay tied to the grain it left.
+    for (int k = 0; k < bonds.size(); ++k)
+        if (bonds.state[k] == BondState::Intact) unite(bonds.i[k], bonds.j[k]);
+    for (int c = 0; c < contacts.size(); ++c) unite(contacts.i[c], contacts.j[c]);
+    std::vector<int> size(n, 0);
+    for (int b = 0; b < n; ++b) ++size[find(b)];
+    // The small sets, in order of their lowest ball, members in ball order.
+    std::vector<int> group_of(n, -1), root_group(n, -1);
+    std::vector<int> counts;
+    for (int b = 0; b < n; ++b) {
+        const int r = find(b);
+        if (size[r] > kMaxGroup) continue;
+        if (root_group[r] < 0) root_group[r] = static_cast<int>(counts.size()), counts.push_back(0);
+        group_of[b] = root_group[r];
+        ++counts[group_of[b]];
+    }
+    std::vector<int> first(counts.size() + 1, 0);
+    for (std::size_t g = 0; g < counts.size(); ++g) first[g + 1] = first[g] + counts[g];
+    std::vector<int> members(first.back());
+    {
+        std::vector<int> fill(first.begin(), first.end() - 1);
+        for (int b = 0; b < n; ++b)
+            if (group_of[b] >= 0) members[fill[group_of[b]]++] = b;
+    }
+    // How far to look: a few cells around each member, and out to the grid if it is outside.
     const double look = 4.0 * (2.0 * (n > 0 ? balls.radius.maxCoeff() : 0.0) + skin_);
     std::vector<int> partners;
-    for (int b = 0; b < n; ++b) {
-        if (has_candidate[b]) continue;
-        // Its bonded pairs are computed every step whatever their distance: not in the bound.
-        partners.clear();
-        for (int e = bond_inc_.start_j[b]; e < bond_inc_.start_j[b + 1]; ++e)
-            partners.push_back(bonds.i[bond_inc_.as_j[e]]);
-        for (int p = bond_inc_.start_i[b]; p < bond_inc_.start_i[b + 1]; ++p)
-            partners.push_back(bonds.j[p]);
-        double c = grid.clearance(b, look + grid.outside_distance(b), [&](int j) {
-            return std::find(partners.begin(), partners.end(), j) != partners.end();
-        });
-        for (const Wall& w : walls)
-            c = std::min(c, 2.0 * (wall_proximity(w, balls.x.col(b)).distance - balls.radius[b]) - skin_);
-        if (c > skin_) move_limit2_[b] = 0.25 * c * c;
+    for (std::size_t g = 0; g < counts.size(); ++g) {
+        double c = std::numeric_limits<double>::infinity();
+        std::vector<double> plane_gap(walls.size(), std::numeric_limits<double>::infinity());
+        for (int e = first[g]; e < first[g + 1]; ++e) {
+            const int b = members[e];
+            const int gid = static_cast<int>(g);
+            partners.clear();
+            for (int q = bond_inc_.start_j[b]; q < bond_inc_.start_j[b + 1]; ++q)
+                partners.push_back(bonds.i[bond_inc_.as_j[q]]);
+            for (int q = bond_inc_.start_i[b]; q < bond_inc_.start_i[b + 1]; ++q)
+                partners.push_back(bonds.j[q]);
+            c = std::min(c, grid.clearance(b, look + grid.outside_distance(b), [&](int j) {
+                return group_of[j] == gid ||
+                       std::find(partners.begin(), partners.end(), j) != partners.end();
+            }));
+            for (std::size_t w = 0; w < walls.size(); ++w) {
+                bool candidate = false;  // then the pair is computed every step: no bound needed
+                for (int q = wall_inc_start_[b]; q < wall_inc_start_[b + 1]; ++q)
+                    candidate = candidate || wall_contacts.wall[wall_inc_[q]] == static_cast<int>(w);
+                if (candidate) continue;
+                const double gap =
+                    wall_proximity(walls[w], balls.x.col(b)).distance - balls.radius[b];
+                if (walls[w].def.kind == WallKind::Plane)
+                    plane_gap[w] = std::min(plane_gap[w], gap);
+                else
+                    c = std::min(c, 2.0 * gap - skin_);
+            }
+        }
+        if (!(c > skin_)) continue;  // nothing to gain: its members keep half the skin
+        groups_.push_back({static_cast<int>(group_members_.size()), counts[g], 0.5 * c,
+                           static_cast<int>(group_planes_.size()), 0});
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            if (walls[w].def.kind == WallKind::Plane) {
+                group_planes_.push_back({static_cast<int>(w), plane_gap[w] - 0.5 * skin_});
+                ++groups_.back().planes;
+            }
+        for (int e = first[g]; e < first[g + 1]; ++e) {
+            group_members_.push_back(members[e]);
+            move_limit2_[members[e]] = std::numeric_limits<double>::infinity();  // checked as a group
+        }
     }
+}
+
+bool Simulation::groups_need_rebuild() const {
+    const double half = 0.5 * skin_;
+    for (const MoveGroup& g : groups_) {
+        const int a = group_members_[g.first];
+        const Vec3 da = balls.x.col(a) - x_at_rebuild_.col(a);
+        double spread2 = 0.0, move2 = da.squaredNorm();
+        for (int e = g.first + 1; e < g.first + g.count; ++e) {
+            const int b = group_members_[e];
+            const Vec3 db = balls.x.col(b) - x_at_rebuild_.col(b);
+            spread2 = std::max(spread2, (db - da).squaredNorm());
+            move2 = std::max(move2, db.squaredNorm());
+        }
+        // Either bound will do: the group's, or every member within half the skin as in the bulk.
+        const double spread = std::sqrt(spread2);
+        bool as_group = spread <= half && da.norm() + spread <= g.half_clearance;
+        for (int e = g.first_plane; as_group && e < g.first_plane + g.planes; ++e) {
+            const PlaneMargin& p = group_planes_[e];
+            as_group = -walls[p.wall].def.normal.dot(da) + spread <= p.margin;
+        }
+        if (!as_group && !(move2 <= half * half)) return true;
+    }
+    return false;
 }
 
 void Simulation::index_wall_contacts() {
@@ -399,7 +503,8 @@ void Simulation::save_state(StateWriter& w) const {
     Eigen::Matrix3Xd wall_disp(3, static_cast<Eigen::Index>(wall_disp_at_rebuild_.size()));
     for (std::size_t k = 0; k < wall_disp_at_rebuild_.size(); ++k) wall_disp.col(k) = wall_disp_at_rebuild_[k];
     w.mat(wall_disp);
-    w.vec(move_limit2_), w.pod(max_move_excess_), w.pod(ke_max_), w.pod<std::int32_t>(growth_streak_);
+    w.vec(move_limit2_), w.vec(groups_), w.vec(group_members_), w.vec(group_planes_);
+    w.pod(max_move_excess_), w.pod(ke_max_), w.pod<std::int32_t>(growth_streak_);
 }
 
 void Simulation::load_state(StateReader& r) {
@@ -435,7 +540,7 @@ void Simulation::load_state(StateReader& r) {
     r.mat(wall_disp);
     wall_disp_at_rebuild_.clear();
     for (Eigen::Index k = 0; k < wall_disp.cols(); ++k) wall_disp_at_rebuild_.push_back(wall_disp.col(k));
-    r.vec(move_limit2_);
+    r.vec(move_limit2_), r.vec(groups_), r.vec(group_members_), r.vec(group_planes_);
     max_move_excess_ = r.pod<double>(), ke_max_ = r.pod<double>(), growth_streak_ = r.pod<std::int32_t>();
     // Consistency, then the derived per-pair scratch and incidence lists.
     const int n = balls.size();
@@ -449,7 +554,7 @@ void Simulation::load_state(StateReader& r) {
         bonds.state.size() != bonds.i.size() ||
         bonds.forces.size() != (bonds.i.size() + BondForceBlock::kLanes - 1) / BondForceBlock::kLanes ||
         contacts.fs.cols() != contacts.size() || x_at_rebuild_.cols() != n ||
-        static_cast<int>(move_limit2_.size()) != n ||
+        static_cast<int>(move_limit2_.size()) != n || !groups_ok() ||
         wall_disp_at_rebuild_.size() != walls.size())
         r.fail("pair lists and ball counts disagree");
     for (std::size_t k = 0; k < wall_contacts.wall.size(); ++k)

@@ -195,8 +195,34 @@ private:
     Eigen::Matrix3Xd x_at_rebuild_;
     std::vector<Vec3> wall_disp_at_rebuild_;
     /// Per ball, the squared move since the rebuild that calls for the next one [m^2]: (skin/2)^2,
-    /// or more for a ball far from everything (rebuild_neighbours).
+    /// or infinity for a member of a group watched as a whole (set_move_limits).
     std::vector<double> move_limit2_;
+    struct MoveGroup {
+        int first, count;       ///< its members: group_members_[first .. first + count)
+        double half_clearance;  ///< half its clearance at the rebuild [m]
+        int first_plane, planes;  ///< its flat walls: group_planes_[first_plane ..]
+    };
+    struct PlaneMargin {
+        int wall;
+        double margin;  ///< how far the group may close on it [m]
+    };
+    std::vector<MoveGroup> groups_;
+    std::vector<int> group_members_;
+    std::vector<PlaneMargin> group_planes_;
+    bool groups_need_rebuild() const;
+    bool groups_ok() const {  // a loaded checkpoint's groups name real balls
+        for (const MoveGroup& g : groups_)
+            if (g.first < 0 || g.count < 1 ||
+                g.first + g.count > static_cast<int>(group_members_.size()) ||
+                g.first_plane < 0 || g.planes < 0 ||
+                g.first_plane + g.planes > static_cast<int>(group_planes_.size()))
+                return false;
+        for (const PlaneMargin& p : group_planes_)
+            if (p.wall < 0 || p.wall >= static_cast<int>(walls.size())) return false;
+        for (int b : group_members_)
+            if (b < 0 || b >= balls.size()) return false;
+        return true;
+    }
     double max_move_excess_ = 0.0;  ///< largest squared move less the ball's limit, or 0 (integration)
     bool finite_ = true;           ///< the last step's forces and positions were all finite
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]

@@ -63,6 +63,50 @@ TEST(Verlet, BallFlyingAtAWallBouncesBackWithFewRebuilds) {
     EXPECT_LT(sim.neighbour_rebuilds(), textbook / 10) << "textbook criterion: ~" << textbook;
 }
 
+// Two-ball chips (bonded pairs, side by side across the line of flight) flying at each other:
+// watched as groups, with few rebuilds, and each ball meets its mirror image head-on, so the
+// pairs swap velocities as single balls do; the bonds, never loaded along the flight, stay.
+TEST(Verlet, BondedChipsFlyingAtEachOtherSwapVelocitiesWithFewRebuilds) {
+    const double side = 2 * kR + test::kBondGap;  // bonded spacing across the flight (y)
+    const double x1 = 2 * kR + kGap;
+    Particles p = Particles::make({Vec3(0, 0, 0), Vec3(0, side, 0), Vec3(x1, 0, 0), Vec3(x1, side, 0)},
+                                  {kR, kR, kR, kR}, kDensity);
+    for (int b : {0, 1}) p.v.col(b) = Vec3(kSpeed, 0, 0);
+    for (int b : {2, 3}) p.v.col(b) = Vec3(-kSpeed, 0, 0);
+    Simulation sim(std::move(p), make_bonds({0, 2}, {1, 3}), {}, Material{}, undamped());
+    const long steps = static_cast<long>(0.012 / sim.dt());
+    ASSERT_EQ(sim.advance(steps), kStepOk);
+    for (int b : {0, 1}) EXPECT_NEAR(sim.balls.v(0, b), -kSpeed, 0.01 * kSpeed) << "ball " << b;
+    for (int b : {2, 3}) EXPECT_NEAR(sim.balls.v(0, b), kSpeed, 0.01 * kSpeed) << "ball " << b;
+    EXPECT_EQ(sim.bonds.intact(), 2);
+    const double textbook = 2 * kGap / (2 * kHalfSkin);
+    EXPECT_LT(sim.neighbour_rebuilds(), textbook / 10) << "textbook criterion: ~" << textbook;
+}
+
+// A spinning chip: its members move apart from the first one's track, so the group's spread
+// grows and calls for rebuilds on its own; a ball waiting across the chip's path must still be
+// hit. The chip (a bonded pair along x) spins about z while it flies along x at a ball at rest:
+// the ball must end up moving (a missed contact leaves it at rest).
+TEST(Verlet, SpinningChipStillHitsABallInItsPath) {
+    const double along = 2 * kR + test::kBondGap;
+    const double target = along + 2 * kR + 0.02;  // 20 mm ahead of the front ball
+    Particles p = Particles::make({Vec3(0, 0, 0), Vec3(along, 0, 0), Vec3(target, 0, 0)},
+                                  {kR, kR, kR}, kDensity);
+    const double spin = 200.0;  // [rad/s] about z through the pair's centre
+    const Vec3 centre(0.5 * along, 0, 0);
+    for (int b : {0, 1}) {
+        p.v.col(b) = Vec3(kSpeed, 0, 0) + Vec3(0, 0, spin).cross(Vec3(p.x.col(b)) - centre);
+        p.w.col(b) = Vec3(0, 0, spin);
+    }
+    Simulation sim(std::move(p), make_bonds({0}, {1}), {}, Material{}, undamped());
+    const long steps = static_cast<long>(0.01 / sim.dt());  // 50 mm of flight
+    ASSERT_EQ(sim.advance(steps), kStepOk);
+    EXPECT_GT(sim.balls.v.col(2).norm(), 0.1 * kSpeed);
+    // Momentum: the three balls' total is what the chip brought (equal masses).
+    const Vec3 total = sim.balls.v.col(0) + sim.balls.v.col(1) + sim.balls.v.col(2);
+    EXPECT_NEAR(total.x(), 2 * kSpeed, 1e-6 * kSpeed);
+}
+
 // A ball with a candidate keeps the textbook limit: the step after it has moved just over half
 // a skin rebuilds, and not before.
 TEST(Verlet, BallWithANeighbourKeepsTheHalfSkinLimit) {
