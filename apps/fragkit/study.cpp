@@ -56,14 +56,26 @@ std::string packing_key(const CaseSpec& c) {
     return name;
 }
 
-// Runs `work(k)` for k in [0, n) on `jobs` threads, each with `threads` OpenMP threads.
-void parallel(int n, int jobs, int threads, const std::function<void(int)>& work) {
+// Runs `work(k, threads_now)` for k in [0, n) on `jobs` worker threads sharing `cores` cores.
+// Each worker's OpenMP thread count is `threads`, or its share of the cores among the workers
+// still busy if that is more,
+// and `threads_now()` tells a running case when that share has grown: the last cases of a study
+// then get the cores of the workers that have run out of work, instead of leaving them idle
+// (a case's result does not depend on its thread count).
+void parallel(int n, int jobs, int threads, int cores,
+              const std::function<void(int, const std::function<int()>&)>& work) {
     std::atomic<int> next{0};
+    const int workers = std::max(1, std::min(jobs, n));
+    std::atomic<int> busy{workers};
+    const std::function<int()> share = [&] {
+        return std::max(threads, cores / std::max(1, busy.load()));
+    };
     std::vector<std::thread> pool;
-    for (int j = 0; j < std::max(1, std::min(jobs, n)); ++j)
+    for (int j = 0; j < workers; ++j)
         pool.emplace_back([&] {
-            omp_set_num_threads(threads);
-            for (int k; (k = next++) < n;) work(k);
+            omp_set_num_threads(share());
+            for (int k; (k = next++) < n;) work(k, share);
+            --busy;
         });
     for (std::thread& t : pool) t.join();
 }
@@ -165,7 +177,7 @@ void study_command(const StudyArgs& a) {
     std::vector<std::string> keys;
     for (const auto& [key, members] : by_key) keys.push_back(key);
     std::mutex io;
-    parallel(static_cast<int>(keys.size()), njobs, threads, [&](int k) {
+    parallel(static_cast<int>(keys.size()), njobs, threads, cores, [&](int k, const auto&) {
         const fs::path file = out / "packings" / keys[k];
         const CaseSpec& c = jobs[by_key[keys[k]].front()].spec;
         if (!fs::exists(file)) {
@@ -184,7 +196,7 @@ void study_command(const StudyArgs& a) {
     // Runs: skip what is finished; report overall progress.
     std::atomic<int> done{0}, skipped{0}, failed{0};
     const int total = static_cast<int>(jobs.size());
-    parallel(total, njobs, threads, [&](int k) {
+    parallel(total, njobs, threads, cores, [&](int k, const std::function<int()>& threads_now) {
         Job& j = jobs[k];
         j.dir = out / "cases" / j.spec.name;
         if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
@@ -210,6 +222,7 @@ void study_command(const StudyArgs& a) {
         fs::create_directories(j.dir);
         RunOptions opt;
         opt.history_path = (j.dir / "run.h5").string();
+        opt.threads = threads_now;
         try {
             const RunSummary s = run_case(j.spec, opt);
             std::ofstream(j.dir / "summary.json") << summary_json(s, opt.history_path).dump(2) << "\n";

@@ -1,5 +1,7 @@
 #include "run.h"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -384,6 +386,10 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     };
     sum.stop_reason = "max_travel";
     while (true) {
+        if (opt.threads) {
+            const int t = opt.threads();
+            if (t > 0 && t != omp_get_max_threads()) omp_set_num_threads(t);
+        }
         const std::uint32_t status =
             settle_status != kStepOk ? std::exchange(settle_status, kStepOk) : sim.advance(c.run.sample_every);
         SeriesRow row = sample(sim, c.measures);

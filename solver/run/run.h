@@ -34,6 +34,10 @@ struct RunOptions {
     /// Continue from checkpoint_path and the history at history_path instead of starting.
     bool resume = false;
     std::function<void(long step)> on_checkpoint;  ///< after each checkpoint is written
+    /// OpenMP threads to step with from now on, asked before every time-series sample; empty:
+    /// keep the caller's setting. `fragkit study` hands cores freed by finished jobs to the
+    /// cases still running. The result does not depend on it.
+    std::function<int()> threads;
 };
 
 struct WallSummary {

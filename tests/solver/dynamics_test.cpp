@@ -224,6 +224,17 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
         hashes.push_back(sim.state_hash());
         breaks.push_back(sim.events.size());
     }
+    // The thread count changed between steps, as `fragkit study` does when it hands a finished
+    // job's cores to a running one: still the same state.
+    {
+        Simulation sim = crushed_block();
+        for (int chunk = 0; chunk < 8; ++chunk) {
+            omp_set_num_threads(1 + chunk % 3);
+            ASSERT_EQ(sim.advance(250), kStepOk);
+        }
+        hashes.push_back(sim.state_hash());
+        breaks.push_back(sim.events.size());
+    }
     omp_set_num_threads(saved);
     EXPECT_GT(breaks[0], 20u);  // it really fractured, and not all at once
     EXPECT_LT(breaks[0], 1100u);  // of 1176
