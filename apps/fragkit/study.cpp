@@ -80,6 +80,15 @@ void parallel(int n, int jobs, int threads, int cores,
     for (std::thread& t : pool) t.join();
 }
 
+// A CSV field as RFC 4180 has it: quoted, with quotes doubled, when it holds a comma, a quote or
+// a line break (series names such as "three contacts, plate: alpha" do).
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+
 struct Row {
     std::string name, base, kind;
     int walls = 0, seed = 0, seed_index = 0;
@@ -360,7 +369,8 @@ void study_command(const StudyArgs& a) {
     csv << "case,series,walls,contact,seed,peak_load_kN,travel_at_peak_mm,main_fragments,crack_mode,"
            "broken_tensile,broken_shear,tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
     for (const Row& r : rows) {
-        csv << r.name << "," << series_of(r.base) << "," << r.walls << "," << r.kind << "," << r.seed
+        csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
+            << csv_field(r.kind) << "," << r.seed
             << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.main_fragments << ","
             << r.mode << "," << r.tensile << "," << r.shear << "," << r.tsoungui_ratio << ","
             << r.tsoungui << "," << r.sukumaran << "\n";

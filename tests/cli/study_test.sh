@@ -36,8 +36,10 @@ for c in j["cases"]:
     assert c["peak_load_N"] > 0 and c["crack_mode"], c
     for f in ["run.h5", "summary.json", "crack_peak.png", "crack_end.png"]:
         assert os.path.getsize(os.path.join(sys.argv[2], "cases", c["case"], f)) > 0, f
-rows = open(os.path.join(sys.argv[2], "results.csv")).read().strip().split("\n")
+import csv
+rows = list(csv.reader(open(os.path.join(sys.argv[2], "results.csv"))))
 assert len(rows) == 4, rows
+assert all(len(r) == len(rows[0]) for r in rows), rows  # fields with commas are quoted
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "Brazilian calibration" in html and "diametral: contact type" in html
 assert "http" not in html  # self-contained: no network resources
