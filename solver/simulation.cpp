@@ -171,7 +171,7 @@ void Simulation::set_move_limits(const CellGrid& grid) {
     groups_.clear();
     group_members_.clear();
     group_planes_.clear();
-    // Connected sets of bonds and candidates (union-find with path halving).
+    // Connected sets of intact bonds and candidates (union-find with path halving).
     std::vector<int> parent(n);
     for (int b = 0; b < n; ++b) parent[b] = b;
     auto find = [&](int b) {
