@@ -1,8 +1,9 @@
 // The bond kernel's arithmetic (pair geometry, the pair's linear contact, the parallel bond's
 // update and failure test) over a block of bonds at once, staged lane by lane so the compiler
 // vectorises it across bonds (issue 2: the bond kernel was two thirds of the step, and its
-// 3-vectors are too short for SIMD one bond at a time). Working on the solver's arrays in
-// place instead (strided and indexed loads in the loop) measured 1.3x slower than staging.
+// 3-vectors are too short for SIMD one bond at a time). The balls' motion is staged: reading
+// the ball arrays in place instead (indexed loads in the loop) measured 1.3x slower. The bonds'
+// own forces are stored in lane layout (BondForceBlock) and updated where they lie.
 //
 // The arithmetic is the same, operation for operation, as the scalar laws it mirrors
 // (pair_geometry.h, LinearContact::compute, ParallelBond::update and ::check): each sum and
