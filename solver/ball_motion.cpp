@@ -24,13 +24,20 @@ template <bool kTrackEnergy>
     const double* t = m.t;
     double max_excess = 0.0, ke_max = 0.0;
     int bad = 0;  // s - s is 0 for any finite s, NaN otherwise
+    // The fixed flags as doubles, a chunk at a time: g++ does not vectorise the loop below
+    // with a byte load in it (it then ran scalar, 14% of a bonded step).
+    constexpr int kChunk = 256;
+    alignas(64) double free_flag[kChunk];
+    for (int c0 = lo; c0 < hi; c0 += kChunk) {
+    const int c1 = std::min(hi, c0 + kChunk);
+    for (int b = c0; b < c1; ++b) free_flag[b - c0] = m.fixed[b] == 0 ? 1.0 : 0.0;
 #pragma omp simd reduction(max : max_excess, ke_max) reduction(| : bad)
-    for (int b = lo; b < hi; ++b) {
+    for (int b = c0; b < c1; ++b) {
         const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
                             ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
         bad |= !(load - load == 0.0);
         const double im = m.inv_mass[b], ii = m.inv_inertia[b];
-        const bool free = m.fixed[b] == 0;
+        const bool free = free_flag[b - c0] != 0.0;
         double move2 = 0.0, v2 = 0.0, w2 = 0.0;
         for (int d = 0; d < 3; ++d) {
             const int q = 3 * b + d;
@@ -49,6 +56,7 @@ template <bool kTrackEnergy>
         bad |= !(move2 - move2 == 0.0);
         // move2 > limit exactly when move2 - limit > 0 (IEEE subtraction keeps the sign).
         max_excess = std::max(max_excess, move2 - m.move_limit2[b]);
+    }
     }
     return {max_excess, ke_max, bad == 0};
 }
