@@ -140,6 +140,13 @@ int main(int argc, char** argv) {
                             "%016llx\n",
                             threads, sim.events.size(), sim.neighbour_rebuilds(),
                             static_cast<unsigned long long>(sim.state_hash()));
+            if (threads > 1 && r == repeats - 1) {
+                std::printf("  [%d threads] shares at the end (pairs / balls):", threads);
+                for (int t = 0; t < threads; ++t)
+                    std::printf(" %.3f/%.3f", sim.pair_split().fraction(t),
+                                sim.ball_split().fraction(t));
+                std::printf("\n");
+            }
         }
         std::sort(secs.begin(), secs.end());
         const double med = secs[secs.size() / 2];

@@ -2,6 +2,7 @@ add_library(fragkit_solver STATIC
   ball_motion.cpp
   bond_lanes.cpp
   bonds.cpp
+  contact_lanes.cpp
   checkpoint.cpp
   neighbors.cpp
   packing.cpp
@@ -10,6 +11,7 @@ add_library(fragkit_solver STATIC
   simulation.cpp
   step.cpp
   walls.cpp
+  work_split.cpp
 )
 add_library(fragkit::solver ALIAS fragkit_solver)
 target_include_directories(fragkit_solver PUBLIC ${PROJECT_SOURCE_DIR})
@@ -23,4 +25,4 @@ add_subdirectory(interop)
 # The vectorised loops' selects only vectorise if g++ may compute both sides of a branch, which
 # floating-point trap semantics forbid. Values are unchanged (no reassociation, no FMA); only
 # the FP exception flags, which nothing reads, may differ.
-set_source_files_properties(bond_lanes.cpp ball_motion.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(bond_lanes.cpp contact_lanes.cpp ball_motion.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

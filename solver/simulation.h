@@ -14,6 +14,7 @@
 #include "events.h"
 #include "particles.h"
 #include "walls.h"
+#include "work_split.h"
 
 namespace fragkit {
 
@@ -138,6 +139,14 @@ public:
     double critical_dt() const { return critical_dt_; }
     int neighbour_rebuilds() const { return rebuilds_; }
     const StageTimes& stage_times() const { return times_; }
+    /// Fix the threads' shares of each step's work (thread t takes fractions[t]; one entry per
+    /// thread the steps will run with) instead of following their measured speeds. The state
+    /// does not depend on the split: tests use this to show it.
+    void set_work_split(const std::vector<double>& fractions);
+    /// The current shares: of the pair passes' items (bonds, contacts, wall contacts) and of
+    /// the balls.
+    const WorkSplit& pair_split() const { return pair_split_; }
+    const WorkSplit& ball_split() const { return ball_split_; }
 
     // Diagnostics, computed on demand (not in the step).
     double kinetic_energy() const;  ///< translational + rotational [J]
@@ -174,14 +183,18 @@ private:
 
     // Stages of one step (step.cpp).
     void run_stages();  // the next four and the integration, in one parallel region
-    void bond_pass(int t, int threads, bool uniform_radii, std::vector<BondBreakEvent>& broken);
-    void contact_pass(int t, int threads);
-    void wall_contact_pass(int t, int threads);
+    void bond_pass(int t, bool uniform_radii, std::vector<BondBreakEvent>& broken);
+    void contact_pass(int t, bool uniform_radii);
+    void wall_contact_pass(int t);
     /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
     /// external and wall forces.
     void finish_balls(int b_lo, int b_hi);
-    /// Thread t's share [first, second) of `count` items among `threads`.
-    static std::pair<int, int> share(int count, int t, int threads);
+    /// How the pair passes' items and the balls are split among the threads (work_split.h),
+    /// rebalanced every kBalanceEvery steps unless set_work_split fixed them.
+    WorkSplit pair_split_, ball_split_;
+    bool balance_ = true;
+    int balance_steps_ = 0;
+    static constexpr int kBalanceEvery = 200;
     /// Which balls the pair passes sum directly with this many threads (step.cpp).
     void update_direct(int threads);
     /// wall_inc_ and wall_load_ for the current wall_contacts.
@@ -228,7 +241,7 @@ private:
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<BondLoadBlock> bond_load_;  ///< per block of bonds (bond_lanes.h)
-    std::vector<PairLoad> contact_load_;
+    std::vector<PairLoad> contact_load_;  ///< per ball contact; valid where its fn is not 0
     Vec3 bond_force_on_j(int k) const;  ///< bond k's load on its ball j at the last step [N]
     Incidence bond_inc_, contact_inc_;
     struct WallLoad {
@@ -241,6 +254,7 @@ private:
     std::vector<BallMotionResult> motion_parts_;  ///< per thread, from the integration
     std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
     std::vector<std::vector<int>> direct_zero_;  ///< per thread: the direct balls it sums
+    std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;

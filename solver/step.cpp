@@ -9,10 +9,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 
 #include "ball_motion.h"
 #include "bond_lanes.h"
+#include "contact_lanes.h"
 #include "pair_geometry.h"
 #include "simulation.h"
 
@@ -60,14 +62,15 @@ std::uint32_t Simulation::step_once() {
 }
 
 // The stages after the neighbour check run in one parallel region with one barrier in it.
-// Phase 1: each thread computes its fixed share of the bonds, then of the ball contacts, then of
-// the wall contacts (share()), writing each pair's load to its own slot. A ball whose bonds and
+// Phase 1: each thread computes its share of the bonds, then of the ball contacts, then of the
+// wall contacts (pair_split_), writing each pair's load to its own slot. A ball whose bonds and
 // contacts all fall in one thread's shares is summed on the fly by that thread, in pair order
 // from zero: bitwise the gather's sum, without reading the loads back. Phase 2, after the
 // barrier: each thread takes its share of the balls, gathers the others from the loads (near
 // the shares' edges; with one thread there are none), adds gravity, external and wall forces
 // in that order, and integrates them. Every sum is formed in the same order whatever the
-// thread count, so the state is bitwise the same for any number of threads.
+// thread count and the shares, so the state is bitwise the same for any number of threads,
+// and the shares are free to follow the threads' measured speeds (work_split.h).
 void Simulation::run_stages() {
     const int n = balls.size();
     std::vector<BondBreakEvent> broken;
@@ -103,23 +106,34 @@ void Simulation::run_stages() {
                 motion_parts_.assign(threads, BallMotionResult{});
             }  // implicit barrier
         }
+        const auto p0 = Clock::now();
         for (int b : direct_zero_[t]) {
             balls.f.col(b).setZero();
             balls.t.col(b).setZero();
         }
-        bond_pass(t, threads, uniform, broken);
+        bond_pass(t, uniform, broken);
         if (t == 0) lap(1);
-        contact_pass(t, threads);
+        contact_pass(t, uniform);
         if (t == 0) lap(2);
-        wall_contact_pass(t, threads);
+        wall_contact_pass(t);
         if (t == 0) lap(3);
+        const auto p1 = Clock::now();
+        pair_split_.add_busy(t, std::chrono::duration<double>(p1 - p0).count());
 #pragma omp barrier
         if (t == 0) lap(4);
-        const auto [b_lo, b_hi] = share(n, t, threads);
+        const auto p2 = Clock::now();
+        const auto [b_lo, b_hi] = ball_split_.share(n, t);
         finish_balls(b_lo, b_hi);
         motion_parts_[t] =
             advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
+        ball_split_.add_busy(t, std::chrono::duration<double>(Clock::now() - p2).count());
     }  // omp parallel
+    // Shares after the threads' speeds; a new pair split changes which balls are direct.
+    if (balance_ && motion_parts_.size() > 1 && ++balance_steps_ >= kBalanceEvery) {
+        balance_steps_ = 0;
+        if (pair_split_.rebalance()) direct_threads_ = 0;
+        ball_split_.rebalance();
+    }
     // The walls' totals, in wall-contact order.
     for (Wall& w : walls) {
         w.force.setZero();
@@ -155,18 +169,25 @@ void Simulation::run_stages() {
     events.insert(events.end(), broken.begin(), broken.end());
 }
 
-std::pair<int, int> Simulation::share(int count, int t, int threads) {
-    const auto at = [&](int k) { return static_cast<int>(static_cast<long>(count) * k / threads); };
-    return {at(t), at(t + 1)};
+void Simulation::set_work_split(const std::vector<double>& fractions) {
+    pair_split_.set(fractions);
+    ball_split_.set(fractions);
+    balance_ = false;
+    direct_threads_ = 0;
 }
 
 void Simulation::update_direct(int threads) {
     const int n = balls.size();
     const int blocks = (bonds.size() + BondLanes::kWidth - 1) / BondLanes::kWidth;
+    if (pair_split_.threads() != threads) {
+        pair_split_.reset(threads);
+        ball_split_.reset(threads);
+        balance_steps_ = 0;
+    }
     // The thread whose share of `count` items holds item k.
-    auto owner = [threads](int count, int k) {
+    auto owner = [&](int count, int k) {
         int t = 0;
-        while (t + 1 < threads && share(count, t + 1, threads).first <= k) ++t;
+        while (t + 1 < threads && pair_split_.share(count, t + 1).first <= k) ++t;
         return t;
     };
     // The one thread that holds all of a ball's pairs in a list (it holds the first and the
@@ -181,6 +202,7 @@ void Simulation::update_direct(int threads) {
     };
     direct_.assign(n, 0);
     direct_zero_.assign(threads, {});
+    touching_.assign(threads, {});
     for (int b = 0; b < n; ++b) {
         const int by_bonds = one_thread(bond_inc_, b, [&](int p) {
             return owner(blocks, p / BondLanes::kWidth);
@@ -199,7 +221,7 @@ void Simulation::update_direct(int threads) {
     direct_threads_ = threads;
 }
 
-void Simulation::bond_pass(int t, int threads, bool uniform,
+void Simulation::bond_pass(int t, bool uniform,
                            std::vector<BondBreakEvent>& broken) {
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
@@ -220,7 +242,7 @@ void Simulation::bond_pass(int t, int threads, bool uniform,
     double* ball_f = balls.f.data();
     double* ball_t = balls.t.data();
     const std::uint8_t* direct = direct_.data();
-    const auto [blk_lo, blk_hi] = share(blocks, t, threads);
+    const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
     BondLanes lanes;
     lanes.uniform = uniform;
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
@@ -288,51 +310,97 @@ void Simulation::bond_pass(int t, int threads, bool uniform,
     }
 }
 
-void Simulation::contact_pass(int t, int threads) {
-    const double dt = dt_;
+void Simulation::contact_pass(int t, bool uniform) {
     const LinearContact::Params& cp = material.contact;
+    const ContactLaneConstants constants{dt_, cp};
+    const int* ci = contacts.i.data();
+    const int* cj = contacts.j.data();
+    const double* radius = balls.radius.data();
+    const double* x = balls.x.data();
+    const double* v = balls.v.data();
+    const double* w = balls.w.data();
+    double* fs = contacts.fs.data();
+    double* fn = contacts.fn.data();
+    double* ball_f = balls.f.data();
+    double* ball_t = balls.t.data();
     const std::uint8_t* direct = direct_.data();
-    const auto [c_lo, c_hi] = share(contacts.size(), t, threads);
+    const auto [c_lo, c_hi] = pair_split_.share(contacts.size(), t);
+
+    // First the candidates whose balls touch, with no branch on each: while a grain packs,
+    // touching or not is a coin toss, and the mispredictions cost more than the test. The test
+    // is the scalar kernel's early exit (d.squaredNorm() > reach^2): no force and no shear
+    // history, written here; the touching ones' are overwritten below. A contact whose fn is 0
+    // has no load (its slot is stale, and every reader skips it), so only the touching write
+    // theirs.
+    std::vector<int>& touching = touching_[t];
+    touching.resize(c_hi - c_lo);
+    int count = 0;
     for (int c = c_lo; c < c_hi; ++c) {
-        const int i = contacts.i[c], j = contacts.j[c];
-        const double ri = balls.radius[i], rj = balls.radius[j];
-        PairLoad& out = contact_load_[c];
-        const Vec3 d = balls.x.col(j) - balls.x.col(i);
-        const double reach = ri + rj;
-        if (d.squaredNorm() > reach * reach) {  // not touching: skip the full kinematics
-            contacts.fs.col(c).setZero();
-            contacts.fn[c] = 0.0;
-            out = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-            continue;
+        const int i = ci[c], j = cj[c];
+        const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1],
+                     dz = x[3 * j + 2] - x[3 * i + 2];
+        const double reach = radius[i] + radius[j];
+        const bool near = ((dx * dx + dy * dy) + dz * dz) <= reach * reach;
+        touching[count] = c;
+        count += near;
+        // fs = near ? fs : +0 by masking the bits; as a select, g++ emits the branch again.
+        const std::uint64_t keep = -static_cast<std::uint64_t>(near);
+        for (int d = 0; d < 3; ++d)
+            fs[3 * c + d] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(fs[3 * c + d]) & keep);
+        fn[c] = 0.0;
+    }
+
+    // Then the touching ones, a block of lanes at a time. The direct sums run in contact
+    // order, as the gather's do.
+    ContactLanes lanes;
+    lanes.uniform = uniform;
+    if (uniform) {
+        lanes.r = radius[0];
+        const LinearContact::Stiffness s = LinearContact::stiffness(cp, lanes.r, lanes.r + lanes.r);
+        lanes.kn = s.kn, lanes.ks = s.ks;
+    }
+    for (int lo = 0; lo < count; lo += ContactLanes::kWidth) {
+        lanes.count = std::min(ContactLanes::kWidth, count - lo);
+        const int* index = touching.data() + lo;
+        for (int k = 0; k < lanes.count; ++k) {
+            const int c = index[k], i = ci[c], j = cj[c];
+            for (int d = 0; d < 3; ++d) {
+                lanes.xi[d][k] = x[3 * i + d], lanes.xj[d][k] = x[3 * j + d];
+                lanes.vi[d][k] = v[3 * i + d], lanes.vj[d][k] = v[3 * j + d];
+                lanes.wi[d][k] = w[3 * i + d], lanes.wj[d][k] = w[3 * j + d];
+                lanes.fs[d][k] = fs[3 * c + d];
+            }
+            lanes.ri[k] = radius[i], lanes.rj[k] = radius[j];
         }
-        const PairGeometry g = ball_pair_geometry(balls.x.col(i), balls.x.col(j), balls.v.col(i),
-                                                  balls.v.col(j), balls.w.col(i), balls.w.col(j),
-                                                  ri, rj, dt);
-        const LinearContact::Stiffness s = LinearContact::stiffness(cp, std::min(ri, rj), reach);
-        Vec3 fs = contacts.fs.col(c);
-        const LinearContact::Force lf = LinearContact::compute(g.k, s, cp.friction, fs);
-        contacts.fs.col(c) = fs;
-        contacts.fn[c] = lf.fn;
-        const Vec3 f_j = lf.fn * g.k.n + fs;
-        const Vec3 nxf = g.k.n.cross(f_j);
-        out.f_j = f_j;
-        out.t_i = -g.arm_i * nxf;
-        out.t_j = -g.arm_j * nxf;
-        if (direct[i]) {
-            balls.f.col(i) -= out.f_j;
-            balls.t.col(i) += out.t_i;
-        }
-        if (direct[j]) {
-            balls.f.col(j) += out.f_j;
-            balls.t.col(j) += out.t_j;
+        compute_contact_lanes(lanes, constants);
+        for (int k = 0; k < lanes.count; ++k) {
+            const int c = index[k], i = ci[c], j = cj[c];
+            PairLoad& out = contact_load_[c];
+            for (int d = 0; d < 3; ++d) {
+                fs[3 * c + d] = lanes.fs[d][k];
+                out.f_j[d] = lanes.f[d][k];
+                out.t_i[d] = lanes.ti[d][k];
+                out.t_j[d] = lanes.tj[d][k];
+            }
+            fn[c] = lanes.fn[k];
+            if (direct[i])
+                for (int d = 0; d < 3; ++d) {
+                    ball_f[3 * i + d] -= lanes.f[d][k];
+                    ball_t[3 * i + d] += lanes.ti[d][k];
+                }
+            if (direct[j])
+                for (int d = 0; d < 3; ++d) {
+                    ball_f[3 * j + d] += lanes.f[d][k];
+                    ball_t[3 * j + d] += lanes.tj[d][k];
+                }
         }
     }
 }
 
-void Simulation::wall_contact_pass(int t, int threads) {
+void Simulation::wall_contact_pass(int t) {
     const double dt = dt_;
     const LinearContact::Params& cp = material.wall_contact;
-    const auto [c_lo, c_hi] = share(wall_contacts.size(), t, threads);
+    const auto [c_lo, c_hi] = pair_split_.share(wall_contacts.size(), t);
     for (int c = c_lo; c < c_hi; ++c) {
         const int b = wall_contacts.ball[c];
         const Wall& w = walls[wall_contacts.wall[c]];
@@ -379,15 +447,19 @@ void Simulation::finish_balls(int b_lo, int b_hi) {
                 f -= lane3(l.f, p % kLanes);
                 t += lane3(l.ti, p % kLanes);
             }
+            // A contact with fn = 0 has a stale slot and no load: apart, or at exactly zero gap,
+            // where the Coulomb limit mu fn = 0 clears the shear force too. Its components
+            // would be +0 or -0, and adding those leaves a sum begun at +0 as it is.
             for (int e = contact_inc_.start_j[b]; e < contact_inc_.start_j[b + 1]; ++e) {
-                const PairLoad& l = contact_load_[contact_inc_.as_j[e]];
-                f += l.f_j;
-                t += l.t_j;
+                const int c = contact_inc_.as_j[e];
+                if (contacts.fn[c] == 0.0) continue;
+                f += contact_load_[c].f_j;
+                t += contact_load_[c].t_j;
             }
-            for (int p = contact_inc_.start_i[b]; p < contact_inc_.start_i[b + 1]; ++p) {
-                const PairLoad& l = contact_load_[p];
-                f -= l.f_j;
-                t += l.t_i;
+            for (int c = contact_inc_.start_i[b]; c < contact_inc_.start_i[b + 1]; ++c) {
+                if (contacts.fn[c] == 0.0) continue;
+                f -= contact_load_[c].f_j;
+                t += contact_load_[c].t_i;
             }
             balls.f.col(b) = f;
             balls.t.col(b) = t;

@@ -5,9 +5,11 @@ add_executable(fragkit_tests
   solver/bond_law_test.cpp
   solver/bond_lanes_test.cpp
   solver/contact_law_test.cpp
+  solver/contact_lanes_test.cpp
   solver/dynamics_test.cpp
   solver/neighbors_test.cpp
   solver/verlet_test.cpp
+  solver/work_split_test.cpp
   run/case_test.cpp
   run/history_test.cpp
   run/run_test.cpp

@@ -235,6 +235,28 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
         hashes.push_back(sim.state_hash());
         breaks.push_back(sim.events.size());
     }
+    // Uneven shares, as WorkSplit gives a slower core, and shares that move between chunks of
+    // steps, as its rebalancing does: still the same state.
+    for (const std::vector<double>& split : std::vector<std::vector<double>>{
+             {0.1, 0.9}, {0.8, 0.2}, {0.2, 0.3, 0.5}}) {
+        omp_set_num_threads(static_cast<int>(split.size()));
+        Simulation sim = crushed_block();
+        sim.set_work_split(split);
+        ASSERT_EQ(sim.advance(2000), kStepOk);
+        hashes.push_back(sim.state_hash());
+        breaks.push_back(sim.events.size());
+    }
+    {
+        omp_set_num_threads(2);
+        Simulation sim = crushed_block();
+        for (int chunk = 0; chunk < 8; ++chunk) {
+            const double f = 0.15 + 0.1 * chunk;
+            sim.set_work_split({f, 1.0 - f});
+            ASSERT_EQ(sim.advance(250), kStepOk);
+        }
+        hashes.push_back(sim.state_hash());
+        breaks.push_back(sim.events.size());
+    }
     omp_set_num_threads(saved);
     EXPECT_GT(breaks[0], 20u);  // it really fractured, and not all at once
     EXPECT_LT(breaks[0], 1100u);  // of 1176

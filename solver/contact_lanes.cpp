@@ -1,0 +1,91 @@
+// See contact_lanes.h. Written as bond_lanes.cpp is: each expression associates as the scalar
+// one it mirrors, and selects stand for the scalar branches.
+#include "contact_lanes.h"
+
+#include <cmath>
+
+namespace fragkit {
+namespace {
+
+// Eigen's dot product of two 3-vectors sums in index order: (a0 b0 + a1 b1) + a2 b2.
+inline double dot3(double ax, double ay, double az, double bx, double by, double bz) {
+    return (ax * bx + ay * by) + az * bz;
+}
+
+template <bool kUniform>
+[[gnu::always_inline]] inline void lanes(ContactLanes& l, const ContactLaneConstants& c) {
+    const double dt = c.dt, friction = c.params.friction;
+    const double modulus = c.params.effective_modulus, ratio = c.params.stiffness_ratio;
+    const double u_kn = l.kn, u_ks = l.ks, u_r = l.r;
+#pragma omp simd
+    for (int k = 0; k < l.count; ++k) {
+        const double ri = kUniform ? u_r : l.ri[k], rj = kUniform ? u_r : l.rj[k];
+        // LinearContact::stiffness(params, min(ri, rj), ri + rj).
+        const double rmin = ri < rj ? ri : rj;
+        const double kn_mixed = kPi * rmin * rmin * modulus / (ri + rj);
+        const double kn = kUniform ? u_kn : kn_mixed;
+        const double ks = kUniform ? u_ks : kn_mixed / ratio;
+
+        // ball_pair_geometry (pair_geometry.h), less the rotation increments nothing here uses.
+        const double dx = l.xj[0][k] - l.xi[0][k], dy = l.xj[1][k] - l.xi[1][k],
+                     dz = l.xj[2][k] - l.xi[2][k];
+        const double dist = std::sqrt(dot3(dx, dy, dz, dx, dy, dz));  // d.norm()
+        const double inv = 1.0 / dist;                                // d * (1.0 / dist)
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const double gap = dist - ri - rj;
+        const double arm_i = ri + 0.5 * gap, arm_j = rj + 0.5 * gap;
+        const double wix = l.wi[0][k], wiy = l.wi[1][k], wiz = l.wi[2][k];
+        const double wjx = l.wj[0][k], wjy = l.wj[1][k], wjz = l.wj[2][k];
+        const double cjx = wjy * nz - wjz * ny, cjy = wjz * nx - wjx * nz, cjz = wjx * ny - wjy * nx;
+        const double cix = wiy * nz - wiz * ny, ciy = wiz * nx - wix * nz, ciz = wix * ny - wiy * nx;
+        const double dux = ((l.vj[0][k] - arm_j * cjx) - (l.vi[0][k] + arm_i * cix)) * dt;
+        const double duy = ((l.vj[1][k] - arm_j * cjy) - (l.vi[1][k] + arm_i * ciy)) * dt;
+        const double duz = ((l.vj[2][k] - arm_j * cjz) - (l.vi[2][k] + arm_i * ciz)) * dt;
+        const double dun = dot3(dux, duy, duz, nx, ny, nz);
+        const double dusx = dux - dun * nx, dusy = duy - dun * ny, dusz = duz - dun * nz;
+
+        // LinearContact::compute: rotate_into_plane, fs -= ks dus, then the Coulomb limit; a
+        // gap (rounding can leave one after the caller's distance test) clears the contact.
+        const bool touching = gap <= 0.0;
+        double fsx = l.fs[0][k], fsy = l.fs[1][k], fsz = l.fs[2][k];
+        const double sdot = dot3(fsx, fsy, fsz, nx, ny, nz);
+        fsx = (fsx - sdot * nx) - ks * dusx;
+        fsy = (fsy - sdot * ny) - ks * dusy;
+        fsz = (fsz - sdot * nz) - ks * dusz;
+        const double fn_touch = -kn * gap;
+        const double limit = friction * fn_touch;
+        const double fs2 = dot3(fsx, fsy, fsz, fsx, fsy, fsz);
+        const bool slides = fs2 > limit * limit;
+        const double slip = limit / std::sqrt(fs2);
+        fsx = !touching ? 0.0 : slides ? fsx * slip : fsx;
+        fsy = !touching ? 0.0 : slides ? fsy * slip : fsy;
+        fsz = !touching ? 0.0 : slides ? fsz * slip : fsz;
+        const double fn = touching ? fn_touch : 0.0;
+
+        // contact_pass: f_j = fn n + fs, t_i = -arm_i n x f_j, t_j = -arm_j n x f_j.
+        const double fx = fn * nx + fsx, fy = fn * ny + fsy, fz = fn * nz + fsz;
+        const double nfx = ny * fz - nz * fy, nfy = nz * fx - nx * fz, nfz = nx * fy - ny * fx;
+        l.fs[0][k] = fsx, l.fs[1][k] = fsy, l.fs[2][k] = fsz;
+        l.fn[k] = fn;
+        l.f[0][k] = fx, l.f[1][k] = fy, l.f[2][k] = fz;
+        l.ti[0][k] = -arm_i * nfx, l.ti[1][k] = -arm_i * nfy, l.ti[2][k] = -arm_i * nfz;
+        l.tj[0][k] = -arm_j * nfx, l.tj[1][k] = -arm_j * nfy, l.tj[2][k] = -arm_j * nfz;
+    }
+}
+
+}  // namespace
+
+// One copy per instruction set, as compute_bond_lanes (bond_lanes.cpp) has, for the same
+// reasons.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void compute_contact_lanes(ContactLanes& l, const ContactLaneConstants& c) {
+    if (l.uniform)
+        lanes<true>(l, c);
+    else
+        lanes<false>(l, c);
+}
+
+}  // namespace fragkit
