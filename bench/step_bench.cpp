@@ -114,33 +114,38 @@ int main(int argc, char** argv) {
                     what.c_str(), balls.size(), probe.bonds.size(), probe.contacts.size(),
                     probe.dt());
     }
-    std::printf("steps per run %ld, repeats %d (median reported)\n", steps, repeats);
-    double base = 0.0;
+    std::printf("steps per run %ld, repeats %d (median reported; the configurations take turns, "
+                "one run of each per round)\n",
+                steps, repeats);
     // The last configuration repeats one thread without the instability check (the per-step
     // kinetic-energy reduction), for its cost against the first, measured in the same run.
+    // Rounds: each configuration once per round, so all of them see the same spells of load
+    // from other jobs, and the speed-up is also given as the median of per-round ratios.
     const std::pair<int, bool> configs[] = {{1, true}, {2, true}, {1, false}};
-    for (const auto& [threads, check] : configs) {
-        omp_set_num_threads(threads);
-        std::vector<double> secs;
-        StageTimes stages;
-        for (int r = 0; r < repeats; ++r) {
+    constexpr int kConfigs = 3;
+    std::vector<double> secs[kConfigs];
+    StageTimes stages[kConfigs];
+    for (int r = 0; r < repeats; ++r) {
+        for (int c = 0; c < kConfigs; ++c) {
+            const auto [threads, check] = configs[c];
+            omp_set_num_threads(threads);
             Simulation sim = make_specimen(balls, check);
             sim.advance(50);  // warm the caches and the neighbour lists
             const StageTimes before = sim.stage_times();
             const auto t0 = std::chrono::steady_clock::now();
             sim.advance(steps);
-            secs.push_back(
+            secs[c].push_back(
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             for (int s = 0; s < StageTimes::kCount; ++s)
-                stages.seconds[s] += sim.stage_times().seconds[s] - before.seconds[s];
-            if (r == repeats - 1)
-                // The hash shows the thread counts agree bit for bit (and lets a kernel rewrite
-                // be checked against the old one: same steps, same hash).
-                std::printf("  [%d threads] after run: %zu broken bonds, %d rebuilds, state hash "
-                            "%016llx\n",
-                            threads, sim.events.size(), sim.neighbour_rebuilds(),
-                            static_cast<unsigned long long>(sim.state_hash()));
-            if (threads > 1 && r == repeats - 1) {
+                stages[c].seconds[s] += sim.stage_times().seconds[s] - before.seconds[s];
+            if (r < repeats - 1) continue;
+            // The hash shows the thread counts agree bit for bit (and lets a kernel rewrite be
+            // checked against the old one: same steps, same hash).
+            std::printf("  [%d threads] after run: %zu broken bonds, %d rebuilds, state hash "
+                        "%016llx\n",
+                        threads, sim.events.size(), sim.neighbour_rebuilds(),
+                        static_cast<unsigned long long>(sim.state_hash()));
+            if (threads > 1) {
                 std::printf("  [%d threads] shares at the end (pairs / balls):", threads);
                 for (int t = 0; t < threads; ++t)
                     std::printf(" %.3f/%.3f", sim.pair_split().fraction(t),
@@ -148,23 +153,35 @@ int main(int argc, char** argv) {
                 std::printf("\n");
             }
         }
-        std::sort(secs.begin(), secs.end());
-        const double med = secs[secs.size() / 2];
-        const Simulation probe = make_specimen(balls);
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    const Simulation probe = make_specimen(balls);
+    const double base = median(secs[0]);
+    for (int c = 0; c < kConfigs; ++c) {
+        const auto [threads, check] = configs[c];
+        const double med = median(secs[c]);
         const double ball_steps = double(balls.size()) * steps / med;
         const double bond_steps = double(probe.bonds.size()) * steps / med;
-        if (threads == 1 && check) base = med;
         std::printf("threads=%d%s  median %.3f s  %.2f us/step  %.2f M ball-steps/s  %.2f M "
                     "bond-steps/s  (%.2f M bond-steps/s per core)  %s %.3fx\n",
                     threads, check ? "" : " (no instability check)", med, 1e6 * med / steps,
                     ball_steps / 1e6, bond_steps / 1e6, bond_steps / 1e6 / threads,
                     check ? "speed-up" : "time ratio to the checked run", check ? base / med : med / base);
         double total = 0;
-        for (double s : stages.seconds) total += s;
+        for (double s : stages[c].seconds) total += s;
         std::printf("  stages:");
         for (int s = 0; s < StageTimes::kCount; ++s)
-            std::printf(" %s %.0f%%", StageTimes::names[s], 100 * stages.seconds[s] / total);
+            std::printf(" %s %.0f%%", StageTimes::names[s], 100 * stages[c].seconds[s] / total);
         std::printf("\n");
     }
+    std::vector<double> ratios;
+    for (int r = 0; r < repeats; ++r) ratios.push_back(secs[0][r] / secs[1][r]);
+    std::printf("speed-up 2 threads / 1 thread, per round: median %.3fx (range %.3f-%.3f, %d "
+                "rounds)\n",
+                median(ratios), *std::min_element(ratios.begin(), ratios.end()),
+                *std::max_element(ratios.begin(), ratios.end()), repeats);
     return 0;
 }
