@@ -29,34 +29,34 @@ template <bool kTrackEnergy>
     constexpr int kChunk = 256;
     alignas(64) double free_flag[kChunk];
     for (int c0 = lo; c0 < hi; c0 += kChunk) {
-    const int c1 = std::min(hi, c0 + kChunk);
-    for (int b = c0; b < c1; ++b) free_flag[b - c0] = m.fixed[b] == 0 ? 1.0 : 0.0;
+        const int c1 = std::min(hi, c0 + kChunk);
+        for (int b = c0; b < c1; ++b) free_flag[b - c0] = m.fixed[b] == 0 ? 1.0 : 0.0;
 #pragma omp simd reduction(max : max_excess, ke_max) reduction(| : bad)
-    for (int b = c0; b < c1; ++b) {
-        const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
-                            ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
-        bad |= !(load - load == 0.0);
-        const double im = m.inv_mass[b], ii = m.inv_inertia[b];
-        const bool free = free_flag[b - c0] != 0.0;
-        double move2 = 0.0, v2 = 0.0, w2 = 0.0;
-        for (int d = 0; d < 3; ++d) {
-            const int q = 3 * b + d;
-            const double vq = free ? v[q] + damped(f[q], v[q]) * im * dt : v[q];
-            const double wq = free ? w[q] + damped(t[q], w[q]) * ii * dt : w[q];
-            v[q] = vq;
-            w[q] = wq;
-            x[q] = x[q] + vq * dt;
-            const double moved = x[q] - m.x0[q];
-            // Eigen's squaredNorm order, (a0^2 + a1^2) + a2^2.
-            move2 = d == 0 ? moved * moved : move2 + moved * moved;
-            v2 = d == 0 ? vq * vq : v2 + vq * vq;
-            w2 = d == 0 ? wq * wq : w2 + wq * wq;
+        for (int b = c0; b < c1; ++b) {
+            const double load = ((f[3 * b] + f[3 * b + 1]) + f[3 * b + 2]) +
+                                ((t[3 * b] + t[3 * b + 1]) + t[3 * b + 2]);  // f.sum() + t.sum()
+            bad |= !(load - load == 0.0);
+            const double im = m.inv_mass[b], ii = m.inv_inertia[b];
+            const bool free = free_flag[b - c0] != 0.0;
+            double move2 = 0.0, v2 = 0.0, w2 = 0.0;
+            for (int d = 0; d < 3; ++d) {
+                const int q = 3 * b + d;
+                const double vq = free ? v[q] + damped(f[q], v[q]) * im * dt : v[q];
+                const double wq = free ? w[q] + damped(t[q], w[q]) * ii * dt : w[q];
+                v[q] = vq;
+                w[q] = wq;
+                x[q] = x[q] + vq * dt;
+                const double moved = x[q] - m.x0[q];
+                // Eigen's squaredNorm order, (a0^2 + a1^2) + a2^2.
+                move2 = d == 0 ? moved * moved : move2 + moved * moved;
+                v2 = d == 0 ? vq * vq : v2 + vq * vq;
+                w2 = d == 0 ? wq * wq : w2 + wq * wq;
+            }
+            if constexpr (kTrackEnergy) ke_max = std::max(ke_max, m.mass[b] * v2 + m.inertia[b] * w2);
+            bad |= !(move2 - move2 == 0.0);
+            // move2 > limit exactly when move2 - limit > 0 (IEEE subtraction keeps the sign).
+            max_excess = std::max(max_excess, move2 - m.move_limit2[b]);
         }
-        if constexpr (kTrackEnergy) ke_max = std::max(ke_max, m.mass[b] * v2 + m.inertia[b] * w2);
-        bad |= !(move2 - move2 == 0.0);
-        // move2 > limit exactly when move2 - limit > 0 (IEEE subtraction keeps the sign).
-        max_excess = std::max(max_excess, move2 - m.move_limit2[b]);
-    }
     }
     return {max_excess, ke_max, bad == 0};
 }
