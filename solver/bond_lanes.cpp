@@ -6,13 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lane_geometry.h"
+
 namespace fragkit {
 namespace {
 
-// Eigen's dot product and squared norm of a 3-vector sum in index order: (a0 b0 + a1 b1) + a2 b2.
-inline double dot3(double ax, double ay, double az, double bx, double by, double bz) {
-    return (ax * bx + ay * by) + az * bz;
-}
+using lane::dot3;
 
 template <bool kUniform>
 [[gnu::always_inline]] inline bool lanes(BondLanes& l, const BondLaneConstants& c) {
@@ -34,25 +33,13 @@ template <bool kUniform>
         const double lin_ks = kUniform ? u.lin_ks : l.lin_ks[k];
 
         // ball_pair_geometry (pair_geometry.h).
-        const double dx = l.xj[0][k] - l.xi[0][k], dy = l.xj[1][k] - l.xi[1][k],
-                     dz = l.xj[2][k] - l.xi[2][k];
-        const double d2 = dot3(dx, dy, dz, dx, dy, dz);
-        const double dist = std::sqrt(d2);  // d.norm()
-        const double inv = 1.0 / dist;      // d * (1.0 / dist)
-        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
         const double ri = kUniform ? u.ri : l.ri[k], rj = kUniform ? u.rj : l.rj[k];
-        const double gap = dist - ri - rj;
-        const double arm_i = ri + 0.5 * gap, arm_j = rj + 0.5 * gap;
+        const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
+        const double d2 = g.d2, nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
+        const double arm_i = g.arm_i, arm_j = g.arm_j, dun = g.dun;
+        const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;
         const double wix = l.wi[0][k], wiy = l.wi[1][k], wiz = l.wi[2][k];
         const double wjx = l.wj[0][k], wjy = l.wj[1][k], wjz = l.wj[2][k];
-        // (vj - arm_j wj x n) - (vi + arm_i wi x n), each cross product as Eigen forms it.
-        const double cjx = wjy * nz - wjz * ny, cjy = wjz * nx - wjx * nz, cjz = wjx * ny - wjy * nx;
-        const double cix = wiy * nz - wiz * ny, ciy = wiz * nx - wix * nz, ciz = wix * ny - wiy * nx;
-        const double dux = ((l.vj[0][k] - arm_j * cjx) - (l.vi[0][k] + arm_i * cix)) * dt;
-        const double duy = ((l.vj[1][k] - arm_j * cjy) - (l.vi[1][k] + arm_i * ciy)) * dt;
-        const double duz = ((l.vj[2][k] - arm_j * cjz) - (l.vi[2][k] + arm_i * ciz)) * dt;
-        const double dun = dot3(dux, duy, duz, nx, ny, nz);
-        const double dusx = dux - dun * nx, dusy = duy - dun * ny, dusz = duz - dun * nz;
         const double thx = (wjx - wix) * dt, thy = (wjy - wiy) * dt, thz = (wjz - wiz) * dt;
         const double dtt = dot3(thx, thy, thz, nx, ny, nz);
         const double dtbx = thx - dtt * nx, dtby = thy - dtt * ny, dtbz = thz - dtt * nz;

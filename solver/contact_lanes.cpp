@@ -4,13 +4,12 @@
 
 #include <cmath>
 
+#include "lane_geometry.h"
+
 namespace fragkit {
 namespace {
 
-// Eigen's dot product of two 3-vectors sums in index order: (a0 b0 + a1 b1) + a2 b2.
-inline double dot3(double ax, double ay, double az, double bx, double by, double bz) {
-    return (ax * bx + ay * by) + az * bz;
-}
+using lane::dot3;
 
 template <bool kUniform>
 [[gnu::always_inline]] inline void lanes(ContactLanes& l, const ContactLaneConstants& c) {
@@ -27,22 +26,10 @@ template <bool kUniform>
         const double ks = kUniform ? u_ks : kn_mixed / ratio;
 
         // ball_pair_geometry (pair_geometry.h), less the rotation increments nothing here uses.
-        const double dx = l.xj[0][k] - l.xi[0][k], dy = l.xj[1][k] - l.xi[1][k],
-                     dz = l.xj[2][k] - l.xi[2][k];
-        const double dist = std::sqrt(dot3(dx, dy, dz, dx, dy, dz));  // d.norm()
-        const double inv = 1.0 / dist;                                // d * (1.0 / dist)
-        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-        const double gap = dist - ri - rj;
-        const double arm_i = ri + 0.5 * gap, arm_j = rj + 0.5 * gap;
-        const double wix = l.wi[0][k], wiy = l.wi[1][k], wiz = l.wi[2][k];
-        const double wjx = l.wj[0][k], wjy = l.wj[1][k], wjz = l.wj[2][k];
-        const double cjx = wjy * nz - wjz * ny, cjy = wjz * nx - wjx * nz, cjz = wjx * ny - wjy * nx;
-        const double cix = wiy * nz - wiz * ny, ciy = wiz * nx - wix * nz, ciz = wix * ny - wiy * nx;
-        const double dux = ((l.vj[0][k] - arm_j * cjx) - (l.vi[0][k] + arm_i * cix)) * dt;
-        const double duy = ((l.vj[1][k] - arm_j * cjy) - (l.vi[1][k] + arm_i * ciy)) * dt;
-        const double duz = ((l.vj[2][k] - arm_j * cjz) - (l.vi[2][k] + arm_i * ciz)) * dt;
-        const double dun = dot3(dux, duy, duz, nx, ny, nz);
-        const double dusx = dux - dun * nx, dusy = duy - dun * ny, dusz = duz - dun * nz;
+        const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
+        const double nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
+        const double arm_i = g.arm_i, arm_j = g.arm_j;
+        const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;
 
         // LinearContact::compute: rotate_into_plane, fs -= ks dus, then the Coulomb limit; a
         // gap (rounding can leave one after the caller's distance test) clears the contact.
