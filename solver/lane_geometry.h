@@ -1,5 +1,6 @@
-// ball_pair_geometry (pair_geometry.h) for lane k of a staged block, shared by the vectorised
-// bond and contact kernels (bond_lanes.cpp, contact_lanes.cpp). Operation for operation the
+// Staging a pair's motion into lane k of a block, and ball_pair_geometry (pair_geometry.h) for
+// that lane, shared by the vectorised bond and contact kernels (step.cpp stages them;
+// bond_lanes.cpp and contact_lanes.cpp compute). Operation for operation the
 // scalar function, so a lane gives its bits; written on plain doubles so that it vectorises
 // across lanes when inlined into an `omp simd` loop.
 #pragma once
@@ -22,7 +23,20 @@ struct Geometry {
     double dusx, dusy, dusz;  ///< shear displacement increment [m]
 };
 
-/// `L` has the staged xi, xj, vi, vj, wi, wj [3][width] arrays (BondLanes, ContactLanes).
+/// Stage balls i and j's position, velocity and angular velocity (3 per ball, as Eigen's 3xN
+/// matrices lay them out) into lane k. `L` has xi, xj, vi, vj, wi, wj [3][width] arrays
+/// (BondLanes, ContactLanes).
+template <class L>
+[[gnu::always_inline]] inline void stage_motion(L& l, int k, const double* x, const double* v,
+                                                const double* w, int i, int j) {
+    for (int d = 0; d < 3; ++d) {
+        l.xi[d][k] = x[3 * i + d], l.xj[d][k] = x[3 * j + d];
+        l.vi[d][k] = v[3 * i + d], l.vj[d][k] = v[3 * j + d];
+        l.wi[d][k] = w[3 * i + d], l.wj[d][k] = w[3 * j + d];
+    }
+}
+
+/// Lane k's geometry; `L` as for stage_motion.
 template <class L>
 [[gnu::always_inline]] inline Geometry geometry(const L& l, int k, double ri, double rj,
                                                 double dt) {

@@ -15,6 +15,7 @@
 #include "ball_motion.h"
 #include "bond_lanes.h"
 #include "contact_lanes.h"
+#include "lane_geometry.h"
 #include "pair_geometry.h"
 #include "simulation.h"
 
@@ -256,11 +257,7 @@ void Simulation::bond_pass(int t, bool uniform,
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
-            for (int d = 0; d < 3; ++d) {
-                lanes.xi[d][k] = x[3 * i + d], lanes.xj[d][k] = x[3 * j + d];
-                lanes.vi[d][k] = v[3 * i + d], lanes.vj[d][k] = v[3 * j + d];
-                lanes.wi[d][k] = w[3 * i + d], lanes.wj[d][k] = w[3 * j + d];
-            }
+            lane::stage_motion(lanes, k, x, v, w, i, j);
             lanes.intact[k] = state[b] == BondState::Intact ? 1.0 : 0.0;
             if (!uniform) {
                 const double ri = radius[i], rj = radius[j];
@@ -364,12 +361,8 @@ void Simulation::contact_pass(int t, bool uniform) {
         const int* index = touching.data() + lo;
         for (int k = 0; k < lanes.count; ++k) {
             const int c = index[k], i = ci[c], j = cj[c];
-            for (int d = 0; d < 3; ++d) {
-                lanes.xi[d][k] = x[3 * i + d], lanes.xj[d][k] = x[3 * j + d];
-                lanes.vi[d][k] = v[3 * i + d], lanes.vj[d][k] = v[3 * j + d];
-                lanes.wi[d][k] = w[3 * i + d], lanes.wj[d][k] = w[3 * j + d];
-                lanes.fs[d][k] = fs[3 * c + d];
-            }
+            lane::stage_motion(lanes, k, x, v, w, i, j);
+            for (int d = 0; d < 3; ++d) lanes.fs[d][k] = fs[3 * c + d];
             lanes.ri[k] = radius[i], lanes.rj[k] = radius[j];
         }
         compute_contact_lanes(lanes, constants);

@@ -58,10 +58,9 @@ std::string packing_key(const CaseSpec& c) {
 
 // Runs `work(k, threads_now)` for k in [0, n) on `jobs` worker threads sharing `cores` cores.
 // Each worker's OpenMP thread count is `threads`, or its share of the cores among the workers
-// still busy if that is more,
-// and `threads_now()` tells a running case when that share has grown: the last cases of a study
-// then get the cores of the workers that have run out of work, instead of leaving them idle
-// (a case's result does not depend on its thread count).
+// still busy if that is more, and `threads_now()` tells a running case when that share has
+// grown: the last cases of a study then get the cores of the workers that have run out of work,
+// instead of leaving them idle (a case's result does not depend on its thread count).
 void parallel(int n, int jobs, int threads, int cores,
               const std::function<void(int, const std::function<int()>&)>& work) {
     std::atomic<int> next{0};

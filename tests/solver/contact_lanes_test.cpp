@@ -102,21 +102,18 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
     }
 }
 
-TEST(ContactLanes, UniformRadiiMatchTheScalarLawBitForBit) {
+// Twenty blocks, and every regime met in them (else the comparison proves less than it says).
+void check_blocks(bool mixed) {
     Regimes seen;
-    for (unsigned seed = 1; seed <= 20; ++seed) check_block(false, seed, seen);
+    for (unsigned seed = 1; seed <= 20; ++seed) check_block(mixed, seed, seen);
     EXPECT_GT(seen.sticking, 0);
     EXPECT_GT(seen.sliding, 0);
     EXPECT_GT(seen.gap, 0);
 }
 
-TEST(ContactLanes, MixedRadiiMatchTheScalarLawBitForBit) {
-    Regimes seen;
-    for (unsigned seed = 1; seed <= 20; ++seed) check_block(true, seed, seen);
-    EXPECT_GT(seen.sticking, 0);
-    EXPECT_GT(seen.sliding, 0);
-    EXPECT_GT(seen.gap, 0);
-}
+TEST(ContactLanes, UniformRadiiMatchTheScalarLawBitForBit) { check_blocks(false); }
+
+TEST(ContactLanes, MixedRadiiMatchTheScalarLawBitForBit) { check_blocks(true); }
 
 }  // namespace
 }  // namespace fragkit
