@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd_clones.h"
+
 namespace fragkit {
 namespace {
 
@@ -63,11 +65,8 @@ template <bool kTrackEnergy>
 
 }  // namespace
 
-// AVX2 where the machine has it, SSE2 anywhere else: the same bits (no FMA; see bond_lanes.cpp).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
+// One copy per instruction set, all giving the same bits (simd_clones.h).
+FRAGKIT_SIMD_CLONES
 BallMotionResult advance_balls(const BallMotion& m, int lo, int hi, double dt, double alpha,
                                bool track_energy) {
     return track_energy ? advance<true>(m, lo, hi, dt, alpha) : advance<false>(m, lo, hi, dt, alpha);

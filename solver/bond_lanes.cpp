@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "lane_geometry.h"
+#include "simd_clones.h"
 
 namespace fragkit {
 namespace {
@@ -151,14 +152,8 @@ BondLaneSection make_lane_section(const ParallelBond::Params& bp, const LinearCo
             rj};
 }
 
-// One copy of the loop per instruction set, picked when the program loads (GCC's function
-// multi-versioning): AVX2 where the machine has it, SSE2 anywhere else. Without fused
-// multiply-add (-ffp-contract=off) both give the same bits. Sanitizer builds take the plain
-// function: ifunc resolvers run before the sanitizer runtime is ready.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
+// One copy per instruction set, all giving the same bits (simd_clones.h).
+FRAGKIT_SIMD_CLONES
 bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c) {
     return l.uniform ? lanes<true>(l, c) : lanes<false>(l, c);
 }

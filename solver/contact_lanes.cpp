@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lane_geometry.h"
+#include "simd_clones.h"
 
 namespace fragkit {
 namespace {
@@ -62,12 +63,8 @@ template <bool kUniform>
 
 }  // namespace
 
-// One copy per instruction set, as compute_bond_lanes (bond_lanes.cpp) has, for the same
-// reasons.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
+// One copy per instruction set, all giving the same bits (simd_clones.h).
+FRAGKIT_SIMD_CLONES
 void compute_contact_lanes(ContactLanes& l, const ContactLaneConstants& c) {
     if (l.uniform)
         lanes<true>(l, c);
