@@ -109,7 +109,7 @@ struct Incidence {
 struct StageTimes {
     static constexpr int kCount = 6;
     static constexpr std::array<const char*, kCount> names = {
-        "neighbours", "bond_forces", "contact_forces", "wall_forces", "sync", "gather_integrate"};
+        "neighbours", "bond_forces", "contact_forces", "own_balls", "sync", "shared_balls"};
     std::array<double, kCount> seconds{};
 };
 
@@ -143,8 +143,8 @@ public:
     /// thread the steps will run with) instead of following their measured speeds. The state
     /// does not depend on the split: tests use this to show it.
     void set_work_split(const std::vector<double>& fractions);
-    /// The current shares: of the pair passes' items (bonds, contacts, wall contacts) and of
-    /// the balls.
+    /// The current shares: of the bonds (the ball contacts are cut at the same balls) and of
+    /// the balls shared between threads (step.cpp).
     const WorkSplit& pair_split() const { return pair_split_; }
     const WorkSplit& ball_split() const { return ball_split_; }
 
@@ -182,15 +182,19 @@ private:
     std::uint32_t step_once();
 
     // Stages of one step (step.cpp).
-    void run_stages();  // the next four and the integration, in one parallel region
+    void run_stages();  // the passes below and the balls' motion, in one parallel region
     void bond_pass(int t, bool uniform_radii, std::vector<BondBreakEvent>& broken);
     void contact_pass(int t, bool uniform_radii);
-    void wall_contact_pass(int t);
+    /// Wall contact c: its force, shear history and load on its ball.
+    void wall_contact(int c);
     /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
     /// external and wall forces.
     void finish_balls(int b_lo, int b_hi);
-    /// How the pair passes' items and the balls are split among the threads (work_split.h),
-    /// rebalanced every kBalanceEvery steps unless set_work_split fixed them.
+    /// Balls [b_lo, b_hi) through the rest of the step: their wall contacts, finish_balls and
+    /// the integration.
+    BallMotionResult move_balls(const BallMotion& motion, int b_lo, int b_hi);
+    /// How the pair passes' items and the shared balls are split among the threads
+    /// (work_split.h), rebalanced every kBalanceEvery steps unless set_work_split fixed them.
     WorkSplit pair_split_, ball_split_;
     bool balance_ = true;
     int balance_steps_ = 0;
@@ -255,6 +259,11 @@ private:
     std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
     std::vector<std::vector<int>> direct_zero_;  ///< per thread: the direct balls it sums
     std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
+    /// Per thread, its own balls as runs [first, second), moved before the barrier (step.cpp).
+    std::vector<std::vector<std::pair<int, int>>> own_;
+    std::vector<std::pair<int, int>> shared_;  ///< the other balls, as runs [first, second)
+    int shared_count_ = 0;                     ///< balls in shared_
+    std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;

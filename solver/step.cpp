@@ -29,6 +29,12 @@ double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Two parts' results as one (maxima and "all finite" do not depend on the order).
+BallMotionResult combine(const BallMotionResult& a, const BallMotionResult& b) {
+    return {std::max(a.max_excess, b.max_excess), std::max(a.ke_max, b.ke_max),
+            a.finite && b.finite};
+}
+
 // Lane k of a block's 3-vector.
 Vec3 lane3(const double (&a)[3][BondLoadBlock::kLanes], int k) { return {a[0][k], a[1][k], a[2][k]}; }
 
@@ -63,15 +69,20 @@ std::uint32_t Simulation::step_once() {
 }
 
 // The stages after the neighbour check run in one parallel region with one barrier in it.
-// Phase 1: each thread computes its share of the bonds, then of the ball contacts, then of the
-// wall contacts (pair_split_), writing each pair's load to its own slot. A ball whose bonds and
-// contacts all fall in one thread's shares is summed on the fly by that thread, in pair order
-// from zero: bitwise the gather's sum, without reading the loads back. Phase 2, after the
-// barrier: each thread takes its share of the balls, gathers the others from the loads (near
-// the shares' edges; with one thread there are none), adds gravity, external and wall forces
-// in that order, and integrates them. Every sum is formed in the same order whatever the
-// thread count and the shares, so the state is bitwise the same for any number of threads,
-// and the shares are free to follow the threads' measured speeds (work_split.h).
+// Phase 1: each thread computes its share of the bonds, then of the ball contacts
+// (pair_split_), writing each pair's load to its own slot. A ball whose bonds and contacts all
+// fall in one thread's shares is summed on the fly by that thread, in pair order from zero:
+// bitwise the gather's sum, without reading the loads back. Such balls (and balls with no
+// pairs) are the thread's own: still in phase 1, it computes their wall contacts, adds
+// gravity, external and wall forces, and integrates them. No other thread reads them in this
+// phase, since none of their pairs is in another thread's shares. Phase 2, after the barrier:
+// the shared balls, whose pairs are in two threads' shares (one layer of balls at each cut
+// between shares; with one thread there are none), split by ball_split_, get the same
+// treatment, their resultants gathered from the loads. Every sum is formed in the same order whatever the thread count and the
+// shares, so the state is bitwise the same for any number of threads, and the shares are free
+// to follow the threads' measured speeds (work_split.h). Integrating a thread's own balls
+// before the barrier leaves phase 2 short, so the threads' different paces cost less waiting
+// at the region's end.
 void Simulation::run_stages() {
     const int n = balls.size();
     std::vector<BondBreakEvent> broken;
@@ -116,17 +127,25 @@ void Simulation::run_stages() {
         if (t == 0) lap(1);
         contact_pass(t, uniform);
         if (t == 0) lap(2);
-        wall_contact_pass(t);
+        BallMotionResult moved;
+        for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(motion, lo, hi));
         if (t == 0) lap(3);
         const auto p1 = Clock::now();
         pair_split_.add_busy(t, std::chrono::duration<double>(p1 - p0).count());
 #pragma omp barrier
         if (t == 0) lap(4);
         const auto p2 = Clock::now();
-        const auto [b_lo, b_hi] = ball_split_.share(n, t);
-        finish_balls(b_lo, b_hi);
-        motion_parts_[t] =
-            advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
+        // This thread's share of the shared balls, counted along shared_ (ball order).
+        auto [s_lo, s_hi] = ball_split_.share(shared_count_, t);
+        for (const auto& [lo, hi] : shared_) {
+            const int len = hi - lo;
+            if (s_lo < len && s_hi > 0) {
+                moved = combine(moved, move_balls(motion, lo + std::max(s_lo, 0),
+                                                  lo + std::min(s_hi, len)));
+            }
+            s_lo -= len, s_hi -= len;
+        }
+        motion_parts_[t] = moved;
         ball_split_.add_busy(t, std::chrono::duration<double>(Clock::now() - p2).count());
     }  // omp parallel
     // Shares after the threads' speeds; a new pair split changes which balls are direct.
@@ -191,6 +210,24 @@ void Simulation::update_direct(int threads) {
         while (t + 1 < threads && pair_split_.share(count, t + 1).first <= k) ++t;
         return t;
     };
+    // The ball contacts (sorted by i) are cut where the bonds are: thread t takes those whose
+    // ball i is at or past the i of its first bond. Cut by count instead, the two lists' cuts
+    // fall at different balls wherever contacts are denser than bonds (near the walls, in
+    // cracks), and every ball between them has pairs with two threads.
+    contact_cut_.assign(threads + 1, contacts.size());
+    contact_cut_[0] = 0;
+    for (int t = 1; t < threads; ++t) {
+        const int first_bond = pair_split_.share(blocks, t).first * BondLanes::kWidth;
+        if (first_bond >= bonds.size()) break;
+        contact_cut_[t] = static_cast<int>(
+            std::lower_bound(contacts.i.begin(), contacts.i.end(), bonds.i[first_bond]) -
+            contacts.i.begin());
+    }
+    auto contact_owner = [&](int c) {
+        int t = 0;
+        while (t + 1 < threads && contact_cut_[t + 1] <= c) ++t;
+        return t;
+    };
     // The one thread that holds all of a ball's pairs in a list (it holds the first and the
     // last), -1 when there are none, -2 when they are split.
     auto one_thread = [&](const Incidence& inc, int b, auto unit) {
@@ -204,22 +241,63 @@ void Simulation::update_direct(int threads) {
     direct_.assign(n, 0);
     direct_zero_.assign(threads, {});
     touching_.assign(threads, {});
+    // Per ball: the thread that holds all its pairs, -1 for none (no pairs), -2 for several.
+    std::vector<int> holder(n);
     for (int b = 0; b < n; ++b) {
         const int by_bonds = one_thread(bond_inc_, b, [&](int p) {
             return owner(blocks, p / BondLanes::kWidth);
         });
         const int by_contacts =
-            one_thread(contact_inc_, b, [&](int p) { return owner(contacts.size(), p); });
+            one_thread(contact_inc_, b, contact_owner);
         // Both lists' pairs with one thread (or one list empty); a ball with no pairs at all
         // is left to the gather, which gives it zero.
         int t = -2;
+        if (by_bonds == -1 && by_contacts == -1) t = -1;
         if (by_bonds >= 0 && (by_contacts == -1 || by_contacts == by_bonds)) t = by_bonds;
         if (by_bonds == -1 && by_contacts >= 0) t = by_contacts;
+        holder[b] = t;
         if (t < 0) continue;
         direct_[b] = 1;
         direct_zero_[t].push_back(b);
     }
+    // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
+    // thread may take), not taken by a thread before it. The rest are shared.
+    std::vector<std::uint8_t> taken(n, 0);
+    own_.assign(threads, {});
+    for (int t = 0; t < threads; ++t) {
+        const auto mine = [&](int k) { return !taken[k] && (holder[k] == t || holder[k] == -1); };
+        for (int b = 0; b < n;) {
+            if (!mine(b)) {
+                ++b;
+                continue;
+            }
+            int e = b;
+            while (e < n && mine(e)) taken[e++] = 1;
+            own_[t].emplace_back(b, e);
+            b = e;
+        }
+    }
+    shared_.clear();
+    shared_count_ = 0;
+    for (int b = 0; b < n;) {
+        if (taken[b]) {
+            ++b;
+            continue;
+        }
+        int e = b;
+        while (e < n && !taken[e]) ++e;
+        shared_.emplace_back(b, e);
+        shared_count_ += e - b;
+        b = e;
+    }
     direct_threads_ = threads;
+}
+
+BallMotionResult Simulation::move_balls(const BallMotion& motion, int b_lo, int b_hi) {
+    if (b_lo >= b_hi) return {};
+    for (int e = wall_inc_start_[b_lo]; e < wall_inc_start_[b_hi]; ++e) wall_contact(wall_inc_[e]);
+    finish_balls(b_lo, b_hi);
+    return advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
 }
 
 void Simulation::bond_pass(int t, bool uniform,
@@ -321,7 +399,7 @@ void Simulation::contact_pass(int t, bool uniform) {
     double* ball_f = balls.f.data();
     double* ball_t = balls.t.data();
     const std::uint8_t* direct = direct_.data();
-    const auto [c_lo, c_hi] = pair_split_.share(contacts.size(), t);
+    const int c_lo = contact_cut_[t], c_hi = contact_cut_[t + 1];
 
     // First the candidates whose balls touch, with no branch on each: while a grain packs,
     // touching or not is a coin toss, and the mispredictions cost more than the test. The test
@@ -390,34 +468,31 @@ void Simulation::contact_pass(int t, bool uniform) {
     }
 }
 
-void Simulation::wall_contact_pass(int t) {
+void Simulation::wall_contact(int c) {
     const double dt = dt_;
     const LinearContact::Params& cp = material.wall_contact;
-    const auto [c_lo, c_hi] = pair_split_.share(wall_contacts.size(), t);
-    for (int c = c_lo; c < c_hi; ++c) {
-        const int b = wall_contacts.ball[c];
-        const Wall& w = walls[wall_contacts.wall[c]];
-        const double r = balls.radius[b];
-        const WallProximity prox = wall_proximity(w, balls.x.col(b));
-        PairKinematics k;
-        k.n = prox.n;
-        k.gap = prox.distance - r;
-        const double arm = r + 0.5 * k.gap;  // centre to contact point, along -n
-        const Vec3 v_rel = balls.v.col(b) - arm * balls.w.col(b).cross(k.n) - w.def.velocity;
-        const Vec3 du = v_rel * dt;
-        k.dun = du.dot(k.n);
-        k.dus = du - k.dun * k.n;
-        k.dtheta_t = 0;
-        k.dtheta_b.setZero();
-        const LinearContact::Stiffness s = LinearContact::stiffness(cp, r, r);
-        Vec3 fs = wall_contacts.fs.col(c);
-        const LinearContact::Force lf = LinearContact::compute(k, s, cp.friction, fs);
-        wall_contacts.fs.col(c) = fs;
-        wall_contacts.fn[c] = lf.fn;
-        if (lf.fn == 0.0) continue;  // no load: finish_balls and the totals skip it
-        const Vec3 f = lf.fn * k.n + fs;
-        wall_load_[c] = {f, -arm * k.n.cross(f)};
-    }
+    const int b = wall_contacts.ball[c];
+    const Wall& w = walls[wall_contacts.wall[c]];
+    const double r = balls.radius[b];
+    const WallProximity prox = wall_proximity(w, balls.x.col(b));
+    PairKinematics k;
+    k.n = prox.n;
+    k.gap = prox.distance - r;
+    const double arm = r + 0.5 * k.gap;  // centre to contact point, along -n
+    const Vec3 v_rel = balls.v.col(b) - arm * balls.w.col(b).cross(k.n) - w.def.velocity;
+    const Vec3 du = v_rel * dt;
+    k.dun = du.dot(k.n);
+    k.dus = du - k.dun * k.n;
+    k.dtheta_t = 0;
+    k.dtheta_b.setZero();
+    const LinearContact::Stiffness s = LinearContact::stiffness(cp, r, r);
+    Vec3 fs = wall_contacts.fs.col(c);
+    const LinearContact::Force lf = LinearContact::compute(k, s, cp.friction, fs);
+    wall_contacts.fs.col(c) = fs;
+    wall_contacts.fn[c] = lf.fn;
+    if (lf.fn == 0.0) return;  // no load: finish_balls and the totals skip it
+    const Vec3 f = lf.fn * k.n + fs;
+    wall_load_[c] = {f, -arm * k.n.cross(f)};
 }
 
 void Simulation::finish_balls(int b_lo, int b_hi) {
