@@ -213,15 +213,21 @@ void Simulation::update_direct(int threads) {
     // The ball contacts (sorted by i) are cut where the bonds are: thread t takes those whose
     // ball i is at or past the i of its first bond. Cut by count instead, the two lists' cuts
     // fall at different balls wherever contacts are denser than bonds (near the walls, in
-    // cracks), and every ball between them has pairs with two threads.
+    // cracks), and every ball between them has pairs with two threads. With no bonds (a grain
+    // being packed) the contacts are cut by count.
     contact_cut_.assign(threads + 1, contacts.size());
-    contact_cut_[0] = 0;
-    for (int t = 1; t < threads; ++t) {
-        const int first_bond = pair_split_.share(blocks, t).first * BondLanes::kWidth;
-        if (first_bond >= bonds.size()) break;
-        contact_cut_[t] = static_cast<int>(
-            std::lower_bound(contacts.i.begin(), contacts.i.end(), bonds.i[first_bond]) -
-            contacts.i.begin());
+    for (int t = 0; t < threads; ++t) {
+        if (bonds.size() == 0) {
+            contact_cut_[t] = pair_split_.share(contacts.size(), t).first;
+            continue;
+        }
+        const int first_bond = std::min(pair_split_.share(blocks, t).first * BondLanes::kWidth,
+                                        bonds.size() - 1);
+        contact_cut_[t] = t == 0 ? 0
+                                 : static_cast<int>(std::lower_bound(contacts.i.begin(),
+                                                                     contacts.i.end(),
+                                                                     bonds.i[first_bond]) -
+                                                    contacts.i.begin());
     }
     auto contact_owner = [&](int c) {
         int t = 0;
