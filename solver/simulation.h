@@ -120,7 +120,10 @@ public:
     Simulation(Particles balls, Bonds bonds, std::vector<WallDef> walls, Material material,
                SolverParams params);
 
-    /// Advance up to `steps` steps; stops early on a problem and returns it.
+    /// Advance up to `steps` steps; stops early on a problem and returns it. The diagnostics
+    /// below that read the pairs' loads (unbalanced_force_ratio, average_stress) read those of
+    /// the last step taken; after a call that stopped early on a problem, a bond's may be
+    /// older.
     std::uint32_t advance(long steps);
 
     // State (read freely; change only between steps).
@@ -264,6 +267,9 @@ private:
     std::vector<std::pair<int, int>> shared_;  ///< the other balls, as runs [first, second)
     int shared_count_ = 0;                     ///< balls in shared_
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
+    /// Per bond block: a ball of it is gathered, so bond_load_ keeps the block's loads.
+    std::vector<std::uint8_t> gathered_block_;
+    bool all_bond_loads_ = true;  ///< this step keeps every block's loads (advance)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;

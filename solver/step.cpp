@@ -42,6 +42,8 @@ Vec3 lane3(const double (&a)[3][BondLoadBlock::kLanes], int k) { return {a[0][k]
 
 std::uint32_t Simulation::advance(long steps) {
     for (long s = 0; s < steps; ++s) {
+        // Only the last step keeps every bond's load, for the diagnostics that read them.
+        all_bond_loads_ = s + 1 == steps;
         const std::uint32_t status = step_once();
         if (status != kStepOk) return status;
     }
@@ -266,6 +268,9 @@ void Simulation::update_direct(int threads) {
         direct_[b] = 1;
         direct_zero_[t].push_back(b);
     }
+    gathered_block_.assign(blocks, 0);
+    for (int b = 0; b < bonds.size(); ++b)
+        if (!direct_[bonds.i[b]] || !direct_[bonds.j[b]]) gathered_block_[b / BondLanes::kWidth] = 1;
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
     // thread may take), not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
@@ -328,6 +333,11 @@ void Simulation::bond_pass(int t, bool uniform,
     double* ball_t = balls.t.data();
     const std::uint8_t* direct = direct_.data();
     const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
+    // A block's loads are kept only where a ball of it is gathered (or on a step whose loads
+    // the diagnostics read); the others go to scratch that stays in cache: summed directly,
+    // they are not read again, and storing 9 values per bond to memory cost bandwidth the two
+    // cores share.
+    BondLoadBlock scratch;
     BondLanes lanes;
     lanes.uniform = uniform;
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
@@ -337,7 +347,7 @@ void Simulation::bond_pass(int t, bool uniform,
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
-        lanes.load = &bond_load_[blk];
+        lanes.load = all_bond_loads_ || gathered_block_[blk] ? &bond_load_[blk] : &scratch;
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
