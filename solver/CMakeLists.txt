@@ -2,6 +2,7 @@ add_library(fragkit_solver STATIC
   ball_motion.cpp
   bond_lanes.cpp
   bonds.cpp
+  isa.cpp
   contact_lanes.cpp
   checkpoint.cpp
   neighbors.cpp

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "simd_clones.h"
+#include "isa.h"
 
 namespace fragkit {
 namespace {
@@ -65,11 +65,40 @@ template <bool kTrackEnergy>
 
 }  // namespace
 
-// One copy per instruction set, all giving the same bits (simd_clones.h).
-FRAGKIT_SIMD_CLONES
+// One copy per instruction set, all giving the same bits (isa.h).
+namespace {
+[[gnu::always_inline]] inline BallMotionResult either(const BallMotion& m, int lo, int hi,
+                                                      double dt, double alpha, bool energy) {
+    return energy ? advance<true>(m, lo, hi, dt, alpha) : advance<false>(m, lo, hi, dt, alpha);
+}
+#if FRAGKIT_ISA_COPIES
+FRAGKIT_TARGET_AVX512 BallMotionResult avx512(const BallMotion& m, int lo, int hi, double dt,
+                                              double alpha, bool energy) {
+    return either(m, lo, hi, dt, alpha, energy);
+}
+FRAGKIT_TARGET_AVX2 BallMotionResult avx2(const BallMotion& m, int lo, int hi, double dt,
+                                          double alpha, bool energy) {
+    return either(m, lo, hi, dt, alpha, energy);
+}
+#endif
+BallMotionResult baseline(const BallMotion& m, int lo, int hi, double dt, double alpha,
+                          bool energy) {
+    return either(m, lo, hi, dt, alpha, energy);
+}
+}  // namespace
+
+AdvanceBallsKernel advance_balls_kernel(Isa isa) {
+#if FRAGKIT_ISA_COPIES
+    if (isa == Isa::kAvx512) return avx512;
+    if (isa == Isa::kAvx2) return avx2;
+#endif
+    return isa == Isa::kBaseline ? baseline : nullptr;
+}
+
 BallMotionResult advance_balls(const BallMotion& m, int lo, int hi, double dt, double alpha,
                                bool track_energy) {
-    return track_energy ? advance<true>(m, lo, hi, dt, alpha) : advance<false>(m, lo, hi, dt, alpha);
+    static const AdvanceBallsKernel best = advance_balls_kernel(best_isa());
+    return best(m, lo, hi, dt, alpha, track_energy);
 }
 
 }  // namespace fragkit

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "isa.h"
+
 namespace fragkit {
 
 /// The ball arrays the update reads and writes; 3-vectors as Eigen's 3xN matrices (component d
@@ -35,5 +37,10 @@ struct BallMotionResult {
 /// Advance balls [lo, hi) by dt with damping alpha; ke_max only if track_energy.
 BallMotionResult advance_balls(const BallMotion& m, int lo, int hi, double dt, double alpha,
                                bool track_energy);
+
+/// The copy of advance_balls for `isa` (isa.h); null where this build has none (tests call
+/// each).
+using AdvanceBallsKernel = BallMotionResult (*)(const BallMotion&, int, int, double, double, bool);
+AdvanceBallsKernel advance_balls_kernel(Isa isa);
 
 }  // namespace fragkit

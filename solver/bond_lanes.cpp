@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "lane_geometry.h"
-#include "simd_clones.h"
+#include "isa.h"
 
 namespace fragkit {
 namespace {
@@ -152,10 +152,29 @@ BondLaneSection make_lane_section(const ParallelBond::Params& bp, const LinearCo
             rj};
 }
 
-// One copy per instruction set, all giving the same bits (simd_clones.h).
-FRAGKIT_SIMD_CLONES
-bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c) {
+// One copy per instruction set, all giving the same bits (isa.h).
+namespace {
+[[gnu::always_inline]] inline bool either(BondLanes& l, const BondLaneConstants& c) {
     return l.uniform ? lanes<true>(l, c) : lanes<false>(l, c);
+}
+#if FRAGKIT_ISA_COPIES
+FRAGKIT_TARGET_AVX512 bool avx512(BondLanes& l, const BondLaneConstants& c) { return either(l, c); }
+FRAGKIT_TARGET_AVX2 bool avx2(BondLanes& l, const BondLaneConstants& c) { return either(l, c); }
+#endif
+bool baseline(BondLanes& l, const BondLaneConstants& c) { return either(l, c); }
+}  // namespace
+
+BondLanesKernel bond_lanes_kernel(Isa isa) {
+#if FRAGKIT_ISA_COPIES
+    if (isa == Isa::kAvx512) return avx512;
+    if (isa == Isa::kAvx2) return avx2;
+#endif
+    return isa == Isa::kBaseline ? baseline : nullptr;
+}
+
+bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c) {
+    static const BondLanesKernel best = bond_lanes_kernel(best_isa());
+    return best(l, c);
 }
 
 }  // namespace fragkit

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "bonds.h"
+#include "isa.h"
 #include "laws/linear_contact.h"
 #include "laws/parallel_bond.h"
 
@@ -92,7 +93,12 @@ struct BondLaneConstants {
     double tan_phi;           ///< tan of the bond's friction angle [-]
 };
 
-/// Advance the `count` lanes of `l` over one step. Returns whether any lane fails.
+/// Advance the `count` lanes of `l` over one step. Returns whether any lane fails. Runs the
+/// copy for the best instruction set the CPU has (isa.h).
 bool compute_bond_lanes(BondLanes& l, const BondLaneConstants& c);
+
+/// The copy of compute_bond_lanes for `isa`; null where this build has none (tests call each).
+using BondLanesKernel = bool (*)(BondLanes&, const BondLaneConstants&);
+BondLanesKernel bond_lanes_kernel(Isa isa);
 
 }  // namespace fragkit

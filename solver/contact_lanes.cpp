@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "lane_geometry.h"
-#include "simd_clones.h"
+#include "isa.h"
 
 namespace fragkit {
 namespace {
@@ -63,13 +63,32 @@ template <bool kUniform>
 
 }  // namespace
 
-// One copy per instruction set, all giving the same bits (simd_clones.h).
-FRAGKIT_SIMD_CLONES
-void compute_contact_lanes(ContactLanes& l, const ContactLaneConstants& c) {
+// One copy per instruction set, all giving the same bits (isa.h).
+namespace {
+[[gnu::always_inline]] inline void either(ContactLanes& l, const ContactLaneConstants& c) {
     if (l.uniform)
         lanes<true>(l, c);
     else
         lanes<false>(l, c);
+}
+#if FRAGKIT_ISA_COPIES
+FRAGKIT_TARGET_AVX512 void avx512(ContactLanes& l, const ContactLaneConstants& c) { either(l, c); }
+FRAGKIT_TARGET_AVX2 void avx2(ContactLanes& l, const ContactLaneConstants& c) { either(l, c); }
+#endif
+void baseline(ContactLanes& l, const ContactLaneConstants& c) { either(l, c); }
+}  // namespace
+
+ContactLanesKernel contact_lanes_kernel(Isa isa) {
+#if FRAGKIT_ISA_COPIES
+    if (isa == Isa::kAvx512) return avx512;
+    if (isa == Isa::kAvx2) return avx2;
+#endif
+    return isa == Isa::kBaseline ? baseline : nullptr;
+}
+
+void compute_contact_lanes(ContactLanes& l, const ContactLaneConstants& c) {
+    static const ContactLanesKernel best = contact_lanes_kernel(best_isa());
+    best(l, c);
 }
 
 }  // namespace fragkit

@@ -14,6 +14,7 @@
 // other bit for bit.
 #pragma once
 
+#include "isa.h"
 #include "laws/linear_contact.h"
 
 namespace fragkit {
@@ -47,5 +48,10 @@ struct ContactLaneConstants {
 
 /// Advance the `count` lanes of `l` over one step.
 void compute_contact_lanes(ContactLanes& l, const ContactLaneConstants& c);
+
+/// The copy of compute_contact_lanes for `isa`; null where this build has none (tests call
+/// each).
+using ContactLanesKernel = void (*)(ContactLanes&, const ContactLaneConstants&);
+ContactLanesKernel contact_lanes_kernel(Isa isa);
 
 }  // namespace fragkit

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(fragkit_tests
   solver/bond_law_test.cpp
+  solver/ball_motion_test.cpp
   solver/bond_lanes_test.cpp
   solver/contact_law_test.cpp
   solver/contact_lanes_test.cpp

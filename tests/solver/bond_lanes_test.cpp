@@ -76,7 +76,7 @@ struct Regimes {
 // A block of bonds in every regime the kernel has: apart and touching linear contacts,
 // sliding, bonds far from and near their strengths (so some fail in tension, some in shear),
 // broken bonds apart and overlapping. `mixed` gives the lanes different radii.
-void check_block(bool mixed, unsigned seed, Regimes& seen) {
+void check_block(BondLanesKernel kernel, bool mixed, unsigned seed, Regimes& seen) {
     ParallelBond::Params bp;
     bp.radius_multiplier = 1.6;
     bp.friction_angle = 0.3;
@@ -142,7 +142,7 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
     }
     const BondLaneConstants c{dt, cp.friction, bp.tensile_strength, bp.cohesion,
                               std::tan(bp.friction_angle)};
-    const bool any = compute_bond_lanes(lanes, c);
+    const bool any = kernel(lanes, c);
 
     int& tensile = seen.tensile;
     int& shear = seen.shear;
@@ -202,17 +202,21 @@ void expect_every_regime(const Regimes& seen) {
     EXPECT_GT(seen.apart, 0);
 }
 
-TEST(BondLanes, EqualBallsGiveBitwiseTheScalarLaws) {
-    Regimes seen;
-    for (unsigned seed = 1; seed <= 20; ++seed) check_block(false, seed, seen);
-    expect_every_regime(seen);
+// Every copy of the kernel this CPU can run (isa.h), each on the same twenty blocks.
+void check_every_copy(bool mixed) {
+    for (Isa isa : available_isas()) {
+        SCOPED_TRACE(isa_name(isa));
+        const BondLanesKernel kernel = bond_lanes_kernel(isa);
+        ASSERT_NE(kernel, nullptr);
+        Regimes seen;
+        for (unsigned seed = 1; seed <= 20; ++seed) check_block(kernel, mixed, seed, seen);
+        expect_every_regime(seen);
+    }
 }
 
-TEST(BondLanes, MixedRadiiGiveBitwiseTheScalarLaws) {
-    Regimes seen;
-    for (unsigned seed = 1; seed <= 20; ++seed) check_block(true, seed, seen);
-    expect_every_regime(seen);
-}
+TEST(BondLanes, EqualBallsGiveBitwiseTheScalarLaws) { check_every_copy(false); }
+
+TEST(BondLanes, MixedRadiiGiveBitwiseTheScalarLaws) { check_every_copy(true); }
 
 }  // namespace
 }  // namespace fragkit

@@ -43,7 +43,7 @@ struct Regimes {
 // A block of contacts: overlapping and sticking, overlapping and sliding (a large stored shear
 // force), and with a small gap (staged only when rounding puts a pair on the caller's side of
 // the distance test, but the lanes must clear it). `mixed` gives the lanes different radii.
-void check_block(bool mixed, unsigned seed, Regimes& seen) {
+void check_block(ContactLanesKernel kernel, bool mixed, unsigned seed, Regimes& seen) {
     LinearContact::Params cp;
     cp.stiffness_ratio = 1.5;
     cp.friction = 0.4;
@@ -83,7 +83,7 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
         }
         lanes.ri[k] = c.ri, lanes.rj[k] = c.rj;
     }
-    compute_contact_lanes(lanes, {dt, cp});
+    kernel(lanes, {dt, cp});
     for (int k = 0; k < lanes.count; ++k) {
         const Input& c = in[k];
         const Scalar s =
@@ -102,13 +102,19 @@ void check_block(bool mixed, unsigned seed, Regimes& seen) {
     }
 }
 
-// Twenty blocks, and every regime met in them (else the comparison proves less than it says).
+// Twenty blocks, and every regime met in them (else the comparison proves less than it says),
+// for every copy of the kernel this CPU can run (isa.h).
 void check_blocks(bool mixed) {
-    Regimes seen;
-    for (unsigned seed = 1; seed <= 20; ++seed) check_block(mixed, seed, seen);
-    EXPECT_GT(seen.sticking, 0);
-    EXPECT_GT(seen.sliding, 0);
-    EXPECT_GT(seen.gap, 0);
+    for (Isa isa : available_isas()) {
+        SCOPED_TRACE(isa_name(isa));
+        const ContactLanesKernel kernel = contact_lanes_kernel(isa);
+        ASSERT_NE(kernel, nullptr);
+        Regimes seen;
+        for (unsigned seed = 1; seed <= 20; ++seed) check_block(kernel, mixed, seed, seen);
+        EXPECT_GT(seen.sticking, 0);
+        EXPECT_GT(seen.sliding, 0);
+        EXPECT_GT(seen.gap, 0);
+    }
 }
 
 TEST(ContactLanes, UniformRadiiMatchTheScalarLawBitForBit) { check_blocks(false); }
