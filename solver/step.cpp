@@ -35,6 +35,22 @@ BallMotionResult combine(const BallMotionResult& a, const BallMotionResult& b) {
             a.finite && b.finite};
 }
 
+// add(lo, hi) for each longest run [lo, hi) of indices in 0..n-1 for which in(k) holds, in
+// index order (in is not asked again about a run once add has seen it).
+template <class In, class Add>
+void for_each_run(int n, In in, Add add) {
+    for (int lo = 0; lo < n;) {
+        if (!in(lo)) {
+            ++lo;
+            continue;
+        }
+        int hi = lo + 1;
+        while (hi < n && in(hi)) ++hi;
+        add(lo, hi);
+        lo = hi;
+    }
+}
+
 // Lane k of a block's 3-vector.
 Vec3 lane3(const double (&a)[3][BondLoadBlock::kLanes], int k) { return {a[0][k], a[1][k], a[2][k]}; }
 
@@ -275,32 +291,19 @@ void Simulation::update_direct(int threads) {
     // thread may take), not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
     own_.assign(threads, {});
-    for (int t = 0; t < threads; ++t) {
-        const auto mine = [&](int k) { return !taken[k] && (holder[k] == t || holder[k] == -1); };
-        for (int b = 0; b < n;) {
-            if (!mine(b)) {
-                ++b;
-                continue;
-            }
-            int e = b;
-            while (e < n && mine(e)) taken[e++] = 1;
-            own_[t].emplace_back(b, e);
-            b = e;
-        }
-    }
+    for (int t = 0; t < threads; ++t)
+        for_each_run(
+            n, [&](int k) { return !taken[k] && (holder[k] == t || holder[k] == -1); },
+            [&](int lo, int hi) {
+                std::fill(taken.begin() + lo, taken.begin() + hi, 1);
+                own_[t].emplace_back(lo, hi);
+            });
     shared_.clear();
     shared_count_ = 0;
-    for (int b = 0; b < n;) {
-        if (taken[b]) {
-            ++b;
-            continue;
-        }
-        int e = b;
-        while (e < n && !taken[e]) ++e;
-        shared_.emplace_back(b, e);
-        shared_count_ += e - b;
-        b = e;
-    }
+    for_each_run(n, [&](int k) { return !taken[k]; }, [&](int lo, int hi) {
+        shared_.emplace_back(lo, hi);
+        shared_count_ += hi - lo;
+    });
     direct_threads_ = threads;
 }
 
