@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
     // from other jobs, and the speed-up is also given as the median of per-round ratios.
     const std::pair<int, bool> configs[] = {{1, true}, {2, true}, {1, false}};
     constexpr int kConfigs = 3;
+    constexpr long kWarmupSteps = 1000;
     std::vector<double> secs[kConfigs];
     StageTimes stages[kConfigs];
     for (int r = 0; r < repeats; ++r) {
@@ -130,7 +131,9 @@ int main(int argc, char** argv) {
             const auto [threads, check] = configs[c];
             omp_set_num_threads(threads);
             Simulation sim = make_specimen(balls, check);
-            sim.advance(50);  // warm the caches and the neighbour lists
+            // Warm the caches and the neighbour lists, and let the threads' shares settle
+            // (work_split.h: from an even split they move every kBalanceEvery = 200 steps).
+            sim.advance(kWarmupSteps);
             const StageTimes before = sim.stage_times();
             const auto t0 = std::chrono::steady_clock::now();
             sim.advance(steps);

@@ -96,6 +96,11 @@ struct PairLoad {
     Vec3 t_j;  ///< torque on ball j [N m]
 };
 
+/// One pair's load on a ball whose resultant is gathered (step.cpp).
+struct GatherSlot {
+    double f[3], t[3];  ///< force [N] and torque [N m] on the ball
+};
+
 /// For each ball, the pairs it belongs to, in pair order. The pairs are sorted by (i, j), so
 /// those where ball b is i are one run of indices [start_i[b], start_i[b + 1]), and every pair
 /// where b is j has a smaller i and so comes before that run: b's pairs in order are the list
@@ -267,8 +272,20 @@ private:
     std::vector<std::pair<int, int>> shared_;  ///< the other balls, as runs [first, second)
     int shared_count_ = 0;                     ///< balls in shared_
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
-    /// Per bond block: a ball of it is gathered, so bond_load_ keeps the block's loads.
+    /// Per bond block: a ball of it is gathered, so the block's loads on that ball go to its
+    /// gather slots.
     std::vector<std::uint8_t> gathered_block_;
+    /// A gathered ball's pair loads, one slot per pair in the order finish_balls sums them,
+    /// the ball's own side of the load (-f_j for its i pairs), written by whichever thread
+    /// computes the pair: ball b's are gather_[gather_start_[b] .. gather_start_[b + 1]),
+    /// none for a direct ball. One contiguous run per ball, where the pair blocks would be read
+    /// line by line, several lines a pair, written by the other core.
+    std::vector<GatherSlot> gather_;
+    std::vector<int> gather_start_;
+    /// Per slot, its ball contact (whose fn = 0 means no load and a stale slot), or -1 (a bond).
+    std::vector<int> gather_contact_;
+    /// Per bond and per ball contact: the slots of its ball i and ball j, -1 for a direct ball.
+    std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
     bool all_bond_loads_ = true;  ///< this step keeps every block's loads (advance)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;

@@ -51,8 +51,29 @@ void for_each_run(int n, In in, Add add) {
     }
 }
 
-// Lane k of a block's 3-vector.
-Vec3 lane3(const double (&a)[3][BondLoadBlock::kLanes], int k) { return {a[0][k], a[1][k], a[2][k]}; }
+// Where the pair passes put a pair's load on one of its balls: added to the ball's force and
+// torque when the ball is summed directly, else written to the ball's gather slot for that
+// pair (the ball's thread adds the slots after the barrier, in the same order).
+struct LoadSink {
+    double* ball_f;
+    double* ball_t;
+    const std::uint8_t* direct;
+    GatherSlot* gather;
+    void add(int ball, int slot, double fx, double fy, double fz, double tx, double ty,
+             double tz) const {
+        if (direct[ball]) {
+            double* f = ball_f + 3 * ball;
+            double* t = ball_t + 3 * ball;
+            f[0] += fx, f[1] += fy, f[2] += fz;
+            t[0] += tx, t[1] += ty, t[2] += tz;
+        } else {
+            GatherSlot& g = gather[slot];
+            g.f[0] = fx, g.f[1] = fy, g.f[2] = fz;
+            g.t[0] = tx, g.t[1] = ty, g.t[2] = tz;
+        }
+    }
+};
+
 
 }  // namespace
 
@@ -287,6 +308,30 @@ void Simulation::update_direct(int threads) {
     gathered_block_.assign(blocks, 0);
     for (int b = 0; b < bonds.size(); ++b)
         if (!direct_[bonds.i[b]] || !direct_[bonds.j[b]]) gathered_block_[b / BondLanes::kWidth] = 1;
+    // The gathered balls' slots, each ball's in finish_balls' order: bonds where it is j, then
+    // where it is i, then the ball contacts the same way.
+    bond_slot_.assign(bonds.size(), {-1, -1});
+    contact_slot_.assign(contacts.size(), {-1, -1});
+    gather_start_.assign(n + 1, 0);
+    gather_contact_.clear();
+    for (int b = 0; b < n; ++b) {
+        gather_start_[b] = static_cast<int>(gather_contact_.size());
+        if (direct_[b]) continue;
+        auto add = [&](std::vector<std::array<int, 2>>& slot, const Incidence& inc, int contact) {
+            for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) {
+                slot[inc.as_j[e]][1] = static_cast<int>(gather_contact_.size());
+                gather_contact_.push_back(contact ? inc.as_j[e] : -1);
+            }
+            for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) {
+                slot[p][0] = static_cast<int>(gather_contact_.size());
+                gather_contact_.push_back(contact ? p : -1);
+            }
+        };
+        add(bond_slot_, bond_inc_, 0);
+        add(contact_slot_, contact_inc_, 1);
+    }
+    gather_start_[n] = static_cast<int>(gather_contact_.size());
+    gather_.resize(gather_contact_.size());
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
     // thread may take), not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
@@ -334,10 +379,10 @@ void Simulation::bond_pass(int t, bool uniform,
     const BondState* state = bonds.state.data();
     double* ball_f = balls.f.data();
     double* ball_t = balls.t.data();
-    const std::uint8_t* direct = direct_.data();
+    const LoadSink sink{ball_f, ball_t, direct_.data(), gather_.data()};
     const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
-    // A block's loads are kept only where a ball of it is gathered (or on a step whose loads
-    // the diagnostics read); the others go to scratch that stays in cache: summed directly,
+    // A block's loads are kept only on a step whose loads the diagnostics read; otherwise they
+    // go to scratch that stays in cache: summed directly or copied to a gathered ball's slot,
     // they are not read again, and storing 9 values per bond to memory cost bandwidth the two
     // cores share.
     BondLoadBlock scratch;
@@ -350,7 +395,7 @@ void Simulation::bond_pass(int t, bool uniform,
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
-        lanes.load = all_bond_loads_ || gathered_block_[blk] ? &bond_load_[blk] : &scratch;
+        lanes.load = all_bond_loads_ ? &bond_load_[blk] : &scratch;
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
@@ -365,20 +410,30 @@ void Simulation::bond_pass(int t, bool uniform,
         }
         const bool any_fails = compute_bond_lanes(lanes, constants);
         // Direct sums, as the gather would form them: ball i gets -f_j and t_i, j gets f_j and
-        // t_j.
+        // t_j. In a block with no gathered ball (all but a layer at each cut) every ball is
+        // direct.
         const BondLoadBlock& out = *lanes.load;
-        for (int k = 0; k < lanes.count; ++k) {
-            const int b = b0 + k, i = bi[b], j = bj[b];
-            if (direct[i])
+        if (!gathered_block_[blk]) {
+            for (int k = 0; k < lanes.count; ++k) {
+                const int b = b0 + k, i = bi[b], j = bj[b];
                 for (int d = 0; d < 3; ++d) {
                     ball_f[3 * i + d] -= out.f[d][k];
                     ball_t[3 * i + d] += out.ti[d][k];
                 }
-            if (direct[j])
                 for (int d = 0; d < 3; ++d) {
                     ball_f[3 * j + d] += out.f[d][k];
                     ball_t[3 * j + d] += out.tj[d][k];
                 }
+            }
+        } else {
+            for (int k = 0; k < lanes.count; ++k) {
+                const int b = b0 + k, i = bi[b], j = bj[b];
+                // -f is f's sign flipped, and x + (-f) is x - f bit for bit (IEEE 754).
+                sink.add(i, bond_slot_[b][0], -out.f[0][k], -out.f[1][k], -out.f[2][k],
+                         out.ti[0][k], out.ti[1][k], out.ti[2][k]);
+                sink.add(j, bond_slot_[b][1], out.f[0][k], out.f[1][k], out.f[2][k],
+                         out.tj[0][k], out.tj[1][k], out.tj[2][k]);
+            }
         }
         if (!any_fails) continue;
         for (int k = 0; k < lanes.count; ++k) {
@@ -415,9 +470,7 @@ void Simulation::contact_pass(int t, bool uniform) {
     const double* w = balls.w.data();
     double* fs = contacts.fs.data();
     double* fn = contacts.fn.data();
-    double* ball_f = balls.f.data();
-    double* ball_t = balls.t.data();
-    const std::uint8_t* direct = direct_.data();
+    const LoadSink sink{balls.f.data(), balls.t.data(), direct_.data(), gather_.data()};
     const int c_lo = contact_cut_[t], c_hi = contact_cut_[t + 1];
 
     // First the candidates whose balls touch, with no branch on each: while a grain packs,
@@ -473,16 +526,10 @@ void Simulation::contact_pass(int t, bool uniform) {
                 out.t_j[d] = lanes.tj[d][k];
             }
             fn[c] = lanes.fn[k];
-            if (direct[i])
-                for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * i + d] -= lanes.f[d][k];
-                    ball_t[3 * i + d] += lanes.ti[d][k];
-                }
-            if (direct[j])
-                for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * j + d] += lanes.f[d][k];
-                    ball_t[3 * j + d] += lanes.tj[d][k];
-                }
+            sink.add(i, contact_slot_[c][0], -lanes.f[0][k], -lanes.f[1][k], -lanes.f[2][k],
+                     lanes.ti[0][k], lanes.ti[1][k], lanes.ti[2][k]);
+            sink.add(j, contact_slot_[c][1], lanes.f[0][k], lanes.f[1][k], lanes.f[2][k],
+                     lanes.tj[0][k], lanes.tj[1][k], lanes.tj[2][k]);
         }
     }
 }
@@ -520,33 +567,16 @@ void Simulation::finish_balls(int b_lo, int b_hi) {
     const bool external = balls.f_ext.cols() == balls.size();
     for (int b = b_lo; b < b_hi; ++b) {
         if (!direct_[b]) {
+            // The slots in pair order (bonds first, then ball contacts), the direct sums'
+            // order. A contact with fn = 0 has a stale slot and no load: apart, or at exactly
+            // zero gap, where the Coulomb limit mu fn = 0 clears the shear force too. Its
+            // components would be +0 or -0, and adding those leaves a sum begun at +0 as it is.
             Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-            // Bonds first, then ball contacts, each in pair order (the direct sums' order).
-            constexpr int kLanes = BondLoadBlock::kLanes;
-            for (int e = bond_inc_.start_j[b]; e < bond_inc_.start_j[b + 1]; ++e) {
-                const int p = bond_inc_.as_j[e];
-                const BondLoadBlock& l = bond_load_[p / kLanes];
-                f += lane3(l.f, p % kLanes);
-                t += lane3(l.tj, p % kLanes);
-            }
-            for (int p = bond_inc_.start_i[b]; p < bond_inc_.start_i[b + 1]; ++p) {
-                const BondLoadBlock& l = bond_load_[p / kLanes];
-                f -= lane3(l.f, p % kLanes);
-                t += lane3(l.ti, p % kLanes);
-            }
-            // A contact with fn = 0 has a stale slot and no load: apart, or at exactly zero gap,
-            // where the Coulomb limit mu fn = 0 clears the shear force too. Its components
-            // would be +0 or -0, and adding those leaves a sum begun at +0 as it is.
-            for (int e = contact_inc_.start_j[b]; e < contact_inc_.start_j[b + 1]; ++e) {
-                const int c = contact_inc_.as_j[e];
-                if (contacts.fn[c] == 0.0) continue;
-                f += contact_load_[c].f_j;
-                t += contact_load_[c].t_j;
-            }
-            for (int c = contact_inc_.start_i[b]; c < contact_inc_.start_i[b + 1]; ++c) {
-                if (contacts.fn[c] == 0.0) continue;
-                f -= contact_load_[c].f_j;
-                t += contact_load_[c].t_i;
+            for (int s = gather_start_[b]; s < gather_start_[b + 1]; ++s) {
+                const int c = gather_contact_[s];
+                if (c >= 0 && contacts.fn[c] == 0.0) continue;
+                f += Vec3(gather_[s].f[0], gather_[s].f[1], gather_[s].f[2]);
+                t += Vec3(gather_[s].t[0], gather_[s].t[1], gather_[s].t[2]);
             }
             balls.f.col(b) = f;
             balls.t.col(b) = t;

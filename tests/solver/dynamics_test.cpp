@@ -266,5 +266,56 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
     }
 }
 
+// Loose balls (no bonds) squeezed between two plates and set moving: their contacts keep
+// closing and opening, so balls at the shares' edges are gathered while some of their contacts
+// have just come apart (fn = 0, the load slot stale from the last step they touched).
+Simulation colliding_balls() {
+    Particles p = test::fcc_block(4, 0.05 * kR);
+    for (int b = 0; b < p.size(); ++b)
+        p.v.col(b) = 0.5 * Vec3(std::sin(1.3 * b), std::cos(2.1 * b), std::sin(0.7 * b + 1.0));
+    const double top_y = p.x.row(1).maxCoeff();
+    WallDef bottom, top;
+    bottom.point = Vec3(0, -kR, 0);
+    bottom.normal = Vec3(0, 1, 0);
+    bottom.velocity = Vec3(0, 0.2, 0);
+    top.point = Vec3(0, top_y + kR, 0);
+    top.normal = Vec3(0, -1, 0);
+    top.velocity = Vec3(0, -0.2, 0);
+    SolverParams sp;
+    sp.parallel_min_balls = 0;
+    sp.damping = 0.0;
+    return Simulation(std::move(p), Bonds{}, {bottom, top}, Material{}, sp);
+}
+
+TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
+    const int saved = omp_get_max_threads();
+    std::vector<std::uint64_t> hashes;
+    int opened_total = 0;
+    for (const std::vector<double>& split : std::vector<std::vector<double>>{
+             {1.0}, {0.5, 0.5}, {0.3, 0.7}, {0.2, 0.3, 0.5}}) {
+        omp_set_num_threads(static_cast<int>(split.size()));
+        Simulation sim = colliding_balls();
+        if (split.size() > 1) sim.set_work_split(split);
+        // Count the contacts that were touching one step and apart the next (between
+        // rebuilds, when a contact keeps its index), so the test is known to exercise them.
+        int opened = 0;
+        std::vector<double> last_fn;
+        int last_rebuilds = -1;
+        for (int s = 0; s < 1500; ++s) {
+            ASSERT_EQ(sim.advance(1), kStepOk);
+            if (sim.neighbour_rebuilds() == last_rebuilds)
+                for (int c = 0; c < sim.contacts.size(); ++c)
+                    opened += last_fn[c] > 0.0 && sim.contacts.fn[c] == 0.0;
+            last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
+            last_rebuilds = sim.neighbour_rebuilds();
+        }
+        if (split.size() == 1) opened_total = opened;
+        hashes.push_back(sim.state_hash());
+    }
+    omp_set_num_threads(saved);
+    EXPECT_GT(opened_total, 100);  // contacts really came apart, many times
+    for (std::size_t k = 1; k < hashes.size(); ++k) EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
+}
+
 }  // namespace
 }  // namespace fragkit
