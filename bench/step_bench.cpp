@@ -186,5 +186,12 @@ int main(int argc, char** argv) {
                 "rounds)\n",
                 median(ratios), *std::min_element(ratios.begin(), ratios.end()),
                 *std::max_element(ratios.begin(), ratios.end()), repeats);
+    // Noise from the machine only ever adds time, and two threads that wait for each other
+    // every step lose whatever either one loses: the fastest runs show the code's own scaling,
+    // the medians what this machine gave. Both are printed; neither replaces the other.
+    const double fast1 = *std::min_element(secs[0].begin(), secs[0].end());
+    const double fast2 = *std::min_element(secs[1].begin(), secs[1].end());
+    std::printf("fastest runs: 1 thread %.3f s, 2 threads %.3f s, speed-up %.3fx\n", fast1, fast2,
+                fast1 / fast2);
     return 0;
 }
