@@ -13,6 +13,7 @@
 #include "bonds.h"
 #include "events.h"
 #include "particles.h"
+#include "spin_barrier.h"
 #include "walls.h"
 #include "work_split.h"
 
@@ -187,10 +188,24 @@ private:
     void rebuild_neighbours();
     void update_timestep();
     bool needs_rebuild() const;
-    std::uint32_t step_once();
 
-    // Stages of one step (step.cpp).
-    void run_stages();  // the passes below and the balls' motion, in one parallel region
+    // Stages of one step (step.cpp), run by advance in one parallel region for all its steps.
+    /// Thread 0, before the step: the neighbour check and rebuild, the time-step check, the
+    /// threads' split; returns a problem that stops the run before the step.
+    std::uint32_t begin_step(int threads);
+    /// Thread t: its shares of the pairs, then its own balls moved.
+    void pair_phase(int t);
+    /// Thread t, after every pair phase: its share of the shared balls, gathered and moved.
+    void shared_phase(int t);
+    /// Thread 0, after every thread's part: totals, checks and events; returns a problem found.
+    std::uint32_t end_step();
+    /// Thread 0's stage times: add the time since the last lap to `stage` (others: nothing).
+    void lap(int t, int stage);
+    double lap_from_ = 0.0;  ///< [s], steady clock
+    SpinBarrier barrier_;     ///< the region's barrier (spin_barrier.h)
+    BallMotion motion_{};     ///< the balls' arrays as the integration takes them, this step
+    bool uniform_ = true;     ///< every ball has the same radius (checked once a call)
+    std::vector<BondBreakEvent> broken_;  ///< bonds broken this step, in the order found
     void bond_pass(int t, bool uniform_radii, std::vector<BondBreakEvent>& broken);
     void contact_pass(int t, bool uniform_radii);
     /// Wall contact c: its force, shear history and load on its ball.

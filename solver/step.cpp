@@ -18,6 +18,7 @@
 #include "lane_geometry.h"
 #include "pair_geometry.h"
 #include "simulation.h"
+#include "spin_barrier.h"
 
 namespace fragkit {
 namespace {
@@ -28,6 +29,8 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+double clock_seconds() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 // Two parts' results as one (maxima and "all finite" do not depend on the order).
 BallMotionResult combine(const BallMotionResult& a, const BallMotionResult& b) {
@@ -77,116 +80,116 @@ struct LoadSink {
 
 }  // namespace
 
+// The steps run in one parallel region for the whole call, each a sequence of named stages:
+//
+//   begin_step   (thread 0) the neighbour check and rebuild, the time-step check, the split
+//   -- barrier --
+//   pair_phase   (each thread) its share of the bonds, then of the ball contacts, writing
+//                each pair's load to a ball summed on the fly or to a gathered ball's slot;
+//                then its own balls: wall contacts, resultant, integration
+//   -- barrier --
+//   shared_phase (each thread) its share of the shared balls: gathered, then moved
+//   -- barrier --
+//   end_step     (thread 0) the walls' totals, the step's checks, the break events
+//
+// A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on
+// the fly by that thread, in pair order from zero: bitwise the gather's sum, without reading
+// the loads back. Such balls (and balls with no pairs) are the thread's own, moved in its pair
+// phase: no other thread reads them then, since none of their pairs is in another thread's
+// shares. The shared balls, whose pairs are in two threads' shares (one layer of balls at
+// each cut between shares; with one thread there are none), are split by ball_split_ and
+// gathered from their slots in pair order. Every sum is formed in the same order whatever the
+// thread count and the shares, so the state is bitwise the same for any number of threads,
+// and the shares are free to follow the threads' measured speeds (work_split.h).
 std::uint32_t Simulation::advance(long steps) {
-    for (long s = 0; s < steps; ++s) {
-        // Only the last step keeps every bond's load, for the diagnostics that read them.
-        all_bond_loads_ = s + 1 == steps;
-        const std::uint32_t status = step_once();
-        if (status != kStepOk) return status;
-    }
-    return kStepOk;
+    if (steps <= 0) return kStepOk;
+    // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
+    // Checked once a call: the radii change only between calls (packing grows them).
+    const int n = balls.size();
+    uniform_ = n > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
+    const bool parallel = n > params.parallel_min_balls;
+    std::uint32_t status = kStepOk;
+#pragma omp parallel if (parallel)
+    {
+        const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+        if (t == 0) barrier_.reset(threads, threads <= omp_get_num_procs());
+#pragma omp barrier
+        for (long s = 0; s < steps; ++s) {
+            if (t == 0) {
+                // Only the last step keeps every bond's load, for the diagnostics that read
+                // them.
+                all_bond_loads_ = s + 1 == steps;
+                if (status == kStepOk) status = begin_step(threads);  // else the last step's
+                lap_from_ = clock_seconds();
+            }
+            barrier_.wait();
+            if (status != kStepOk) break;  // every thread reads the same status
+            pair_phase(t);
+            barrier_.wait();
+            lap(t, 4);
+            shared_phase(t);
+            barrier_.wait();
+            if (t == 0) status = end_step();
+            lap(t, 5);
+        }
+    }  // omp parallel
+    return status;
 }
 
-std::uint32_t Simulation::step_once() {
+std::uint32_t Simulation::begin_step(int threads) {
     std::uint32_t status = kStepOk;
-    auto t0 = Clock::now();
+    const auto t0 = Clock::now();
     if (needs_rebuild()) {
         rebuild_neighbours();
         update_timestep();
     }
     if (params.dt > 0 && params.dt > critical_dt_ && !params.allow_unstable_dt)
         status |= kStepTimestepTooLarge;
+    if (status == kStepOk && direct_threads_ != threads) update_direct(threads);
+    motion_parts_.assign(threads, BallMotionResult{});
+    motion_ = {balls.x.data(),        balls.v.data(),           balls.w.data(),
+               balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
+               move_limit2_.data(),   balls.inv_mass.data(),    balls.inv_inertia.data(),
+               balls.mass.data(),     balls.inertia.data(),     balls.fixed.data()};
     times_.seconds[0] += seconds_since(t0);
-    if (status != kStepOk) return status;
-
-    run_stages();  // stages 1-5, timed inside
-    ++step;
-    time += dt_;
-    if (!finite_) status |= kStepNonFinite;
-    if (growth_streak_ >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
     return status;
 }
 
-// The stages after the neighbour check run in one parallel region with one barrier in it.
-// Phase 1: each thread computes its share of the bonds, then of the ball contacts
-// (pair_split_), writing each pair's load to its own slot. A ball whose bonds and contacts all
-// fall in one thread's shares is summed on the fly by that thread, in pair order from zero:
-// bitwise the gather's sum, without reading the loads back. Such balls (and balls with no
-// pairs) are the thread's own: still in phase 1, it computes their wall contacts, adds
-// gravity, external and wall forces, and integrates them. No other thread reads them in this
-// phase, since none of their pairs is in another thread's shares. Phase 2, after the barrier:
-// the shared balls, whose pairs are in two threads' shares (one layer of balls at each cut
-// between shares; with one thread there are none), split by ball_split_, get the same
-// treatment, their resultants gathered from the loads. Every sum is formed in the same order whatever the thread count and the
-// shares, so the state is bitwise the same for any number of threads, and the shares are free
-// to follow the threads' measured speeds (work_split.h). Integrating a thread's own balls
-// before the barrier leaves phase 2 short, so the threads' different paces cost less waiting
-// at the region's end.
-void Simulation::run_stages() {
-    const int n = balls.size();
-    std::vector<BondBreakEvent> broken;
-    const BallMotion motion{balls.x.data(),        balls.v.data(),           balls.w.data(),
-                            balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
-                            move_limit2_.data(),
-                            balls.inv_mass.data(), balls.inv_inertia.data(), balls.mass.data(),
-                            balls.inertia.data(),  balls.fixed.data()};
-    // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
-    // Checked every step, once, since packing grows the radii between steps.
-    const bool uniform = n > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
-    const bool parallel = n > params.parallel_min_balls;
-    // The region's thread count, as OpenMP will give it (checked inside, in case it does not).
-    const int expected = parallel ? omp_get_max_threads() : 1;
-    if (direct_threads_ != expected) update_direct(expected);
-    motion_parts_.assign(expected, BallMotionResult{});
-    auto t0 = Clock::now();
-    // Thread 0 times its own part of each stage; "sync" is its wait at the barrier, the
-    // imbalance between the threads' shares.
-    auto lap = [&](int stage) {
-        const auto now = Clock::now();
-        times_.seconds[stage] += std::chrono::duration<double>(now - t0).count();
-        t0 = now;
-    };
-#pragma omp parallel if (parallel)
-    {
-        const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-        if (threads != direct_threads_) {  // every thread sees the same: all take this branch
-#pragma omp barrier
-#pragma omp single
-            {
-                update_direct(threads);
-                motion_parts_.assign(threads, BallMotionResult{});
-            }  // implicit barrier
+void Simulation::pair_phase(int t) {
+    const auto p0 = Clock::now();
+    for (int b : direct_zero_[t]) {
+        balls.f.col(b).setZero();
+        balls.t.col(b).setZero();
+    }
+    bond_pass(t, uniform_, broken_);
+    lap(t, 1);
+    contact_pass(t, uniform_);
+    lap(t, 2);
+    BallMotionResult moved;
+    for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(motion_, lo, hi));
+    motion_parts_[t] = moved;
+    pair_split_.add_busy(t, seconds_since(p0));
+    lap(t, 3);
+}
+
+void Simulation::shared_phase(int t) {
+    const auto p0 = Clock::now();
+    BallMotionResult moved = motion_parts_[t];
+    // This thread's share of the shared balls, counted along shared_ (ball order).
+    auto [s_lo, s_hi] = ball_split_.share(shared_count_, t);
+    for (const auto& [lo, hi] : shared_) {
+        const int len = hi - lo;
+        if (s_lo < len && s_hi > 0) {
+            moved = combine(moved, move_balls(motion_, lo + std::max(s_lo, 0),
+                                              lo + std::min(s_hi, len)));
         }
-        const auto p0 = Clock::now();
-        for (int b : direct_zero_[t]) {
-            balls.f.col(b).setZero();
-            balls.t.col(b).setZero();
-        }
-        bond_pass(t, uniform, broken);
-        if (t == 0) lap(1);
-        contact_pass(t, uniform);
-        if (t == 0) lap(2);
-        BallMotionResult moved;
-        for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(motion, lo, hi));
-        if (t == 0) lap(3);
-        const auto p1 = Clock::now();
-        pair_split_.add_busy(t, std::chrono::duration<double>(p1 - p0).count());
-#pragma omp barrier
-        if (t == 0) lap(4);
-        const auto p2 = Clock::now();
-        // This thread's share of the shared balls, counted along shared_ (ball order).
-        auto [s_lo, s_hi] = ball_split_.share(shared_count_, t);
-        for (const auto& [lo, hi] : shared_) {
-            const int len = hi - lo;
-            if (s_lo < len && s_hi > 0) {
-                moved = combine(moved, move_balls(motion, lo + std::max(s_lo, 0),
-                                                  lo + std::min(s_hi, len)));
-            }
-            s_lo -= len, s_hi -= len;
-        }
-        motion_parts_[t] = moved;
-        ball_split_.add_busy(t, std::chrono::duration<double>(Clock::now() - p2).count());
-    }  // omp parallel
+        s_lo -= len, s_hi -= len;
+    }
+    motion_parts_[t] = moved;
+    ball_split_.add_busy(t, seconds_since(p0));
+}
+
+std::uint32_t Simulation::end_step() {
     // Shares after the threads' speeds; a new pair split changes which balls are direct.
     if (balance_ && motion_parts_.size() > 1 && ++balance_steps_ >= kBalanceEvery) {
         balance_steps_ = 0;
@@ -220,12 +223,26 @@ void Simulation::run_stages() {
         ke_max_ = ke_max;
     }
     for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt_;
-    lap(5);
-    if (broken.empty()) return;
-    // Rare path: emit the events in bond order (the order threads found them in varies).
-    std::sort(broken.begin(), broken.end(),
-              [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
-    events.insert(events.end(), broken.begin(), broken.end());
+    if (!broken_.empty()) {
+        // Rare path: emit the events in bond order (the order threads found them in varies).
+        std::sort(broken_.begin(), broken_.end(),
+                  [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
+        events.insert(events.end(), broken_.begin(), broken_.end());
+        broken_.clear();
+    }
+    ++step;
+    time += dt_;
+    std::uint32_t status = kStepOk;
+    if (!finite_) status |= kStepNonFinite;
+    if (growth_streak_ >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
+    return status;
+}
+
+void Simulation::lap(int t, int stage) {
+    if (t != 0) return;  // thread 0 times its own part of each stage
+    const double now = clock_seconds();
+    times_.seconds[stage] += now - lap_from_;
+    lap_from_ = now;
 }
 
 void Simulation::set_work_split(const std::vector<double>& fractions) {
