@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <exception>
 
 #include "ball_motion.h"
 #include "bond_lanes.h"
@@ -109,6 +110,20 @@ std::uint32_t Simulation::advance(long steps) {
     uniform_ = n > 0 && balls.radius.minCoeff() == balls.radius.maxCoeff();
     const bool parallel = n > params.parallel_min_balls;
     std::uint32_t status = kStepOk;
+    // begin_step and end_step (a rebuild's allocations, the events) may throw; an exception
+    // must not leave an OpenMP region, so thread 0 keeps it, every thread stops at the next
+    // barrier, and it is rethrown after the region, as it was thrown before the region spanned
+    // the steps.
+    std::exception_ptr error;
+    constexpr std::uint32_t kStopForError = ~std::uint32_t{0};
+    auto guarded = [&](auto stage) {
+        try {
+            status = stage();
+        } catch (...) {
+            error = std::current_exception();
+            status = kStopForError;
+        }
+    };
 #pragma omp parallel if (parallel)
     {
         const int threads = omp_get_num_threads(), t = omp_get_thread_num();
@@ -119,7 +134,8 @@ std::uint32_t Simulation::advance(long steps) {
                 // Only the last step keeps every bond's load, for the diagnostics that read
                 // them.
                 all_bond_loads_ = s + 1 == steps;
-                if (status == kStepOk) status = begin_step(threads);  // else the last step's
+                if (status == kStepOk)  // else the last step's
+                    guarded([&] { return begin_step(threads); });
                 lap_from_ = clock_seconds();
             }
             barrier_.wait();
@@ -129,10 +145,11 @@ std::uint32_t Simulation::advance(long steps) {
             lap(t, 4);
             shared_phase(t);
             barrier_.wait();
-            if (t == 0) status = end_step();
+            if (t == 0) guarded([&] { return end_step(); });
             lap(t, 5);
         }
     }  // omp parallel
+    if (error) std::rethrow_exception(error);
     return status;
 }
 
