@@ -128,7 +128,7 @@ public:
 
     /// Advance up to `steps` steps; stops early on a problem and returns it. The diagnostics
     /// below that read the pairs' loads (unbalanced_force_ratio, average_stress) read those of
-    /// the last step taken; after a call that stopped early on a problem, a bond's may be
+    /// the last step taken; after a call that stopped early on a problem, a pair's may be
     /// older.
     std::uint32_t advance(long steps);
 
@@ -268,7 +268,8 @@ private:
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
     std::vector<BondLoadBlock> bond_load_;  ///< per block of bonds (bond_lanes.h)
-    std::vector<PairLoad> contact_load_;  ///< per ball contact; valid where its fn is not 0
+    /// Per ball contact, at the last step of an advance() call; valid where its fn is not 0.
+    std::vector<PairLoad> contact_load_;
     Vec3 bond_force_on_j(int k) const;  ///< bond k's load on its ball j at the last step [N]
     Incidence bond_inc_, contact_inc_;
     struct WallLoad {
@@ -301,7 +302,7 @@ private:
     std::vector<int> gather_contact_;
     /// Per bond and per ball contact: the slots of its ball i and ball j, -1 for a direct ball.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
-    bool all_bond_loads_ = true;  ///< this step keeps every block's loads (advance)
+    bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
     std::vector<int> broken_now_;
     StageTimes times_;

@@ -131,9 +131,9 @@ std::uint32_t Simulation::advance(long steps) {
 #pragma omp barrier
         for (long s = 0; s < steps; ++s) {
             if (t == 0) {
-                // Only the last step keeps every bond's load, for the diagnostics that read
+                // Only the last step keeps every pair's load, for the diagnostics that read
                 // them.
-                all_bond_loads_ = s + 1 == steps;
+                keep_loads_ = s + 1 == steps;
                 if (status == kStepOk)  // else the last step's
                     guarded([&] { return begin_step(threads); });
                 lap_from_ = clock_seconds();
@@ -429,7 +429,7 @@ void Simulation::bond_pass(int t, bool uniform,
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
-        lanes.load = all_bond_loads_ ? &bond_load_[blk] : &scratch;
+        lanes.load = keep_loads_ ? &bond_load_[blk] : &scratch;
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
@@ -540,6 +540,7 @@ void Simulation::contact_pass(int t, bool uniform) {
         const LinearContact::Stiffness s = LinearContact::stiffness(cp, lanes.r, lanes.r + lanes.r);
         lanes.kn = s.kn, lanes.ks = s.ks;
     }
+    const bool keep = keep_loads_;
     for (int lo = 0; lo < count; lo += ContactLanes::kWidth) {
         lanes.count = std::min(ContactLanes::kWidth, count - lo);
         const int* index = touching.data() + lo;
@@ -552,14 +553,16 @@ void Simulation::contact_pass(int t, bool uniform) {
         compute_contact_lanes(lanes, constants);
         for (int k = 0; k < lanes.count; ++k) {
             const int c = index[k], i = ci[c], j = cj[c];
-            PairLoad& out = contact_load_[c];
-            for (int d = 0; d < 3; ++d) {
-                fs[3 * c + d] = lanes.fs[d][k];
-                out.f_j[d] = lanes.f[d][k];
-                out.t_i[d] = lanes.ti[d][k];
-                out.t_j[d] = lanes.tj[d][k];
-            }
+            for (int d = 0; d < 3; ++d) fs[3 * c + d] = lanes.fs[d][k];
             fn[c] = lanes.fn[k];
+            if (keep) {  // the diagnostics' copy; the step itself sums or slots the load below
+                PairLoad& out = contact_load_[c];
+                for (int d = 0; d < 3; ++d) {
+                    out.f_j[d] = lanes.f[d][k];
+                    out.t_i[d] = lanes.ti[d][k];
+                    out.t_j[d] = lanes.tj[d][k];
+                }
+            }
             sink.add(i, contact_slot_[c][0], -lanes.f[0][k], -lanes.f[1][k], -lanes.f[2][k],
                      lanes.ti[0][k], lanes.ti[1][k], lanes.ti[2][k]);
             sink.add(j, contact_slot_[c][1], lanes.f[0][k], lanes.f[1][k], lanes.f[2][k],
