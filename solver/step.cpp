@@ -1,11 +1,11 @@
 // One time step as a sequence of named stages over the arrays (style.md, principle 6).
 //
-// Determinism: every pair kernel writes only its own PairLoad slot, and each ball's force and
-// torque are summed from zero over its pairs in pair-index order, either on the fly by the one
-// thread that holds all its pairs or afterwards from the slots (run_stages). No floating-point
-// sum depends on how the work is split, so the same case gives bitwise the same state for any
-// number of threads. Bond failures found in parallel are sorted by bond index before they are
-// emitted.
+// Determinism: every pair kernel writes only its own pair's state and load, and each ball's
+// force and torque are summed from zero over its pairs in pair-index order, either on the fly
+// by the one thread that holds all its pairs or afterwards from its gather slots (advance). No
+// floating-point sum depends on how the work is split, so the same case gives bitwise the same
+// state for any number of threads. Bond failures found in parallel are sorted by bond index
+// before they are emitted.
 #include <omp.h>
 
 #include <algorithm>
@@ -77,7 +77,6 @@ struct LoadSink {
         }
     }
 };
-
 
 }  // namespace
 
