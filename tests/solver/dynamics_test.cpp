@@ -193,24 +193,29 @@ TEST(TimeStep, RequestedStepAboveTheEstimateIsAnError) {
     EXPECT_EQ(sim.step, 0);  // nothing was stepped
 }
 
+// Two plates touching the bottom and top of a block of balls (in y), closing at `speed` each.
+std::vector<WallDef> closing_plates(const Particles& p, double speed) {
+    WallDef bottom, top;
+    bottom.point = Vec3(0, -kR, 0);
+    bottom.normal = Vec3(0, 1, 0);
+    bottom.velocity = Vec3(0, speed, 0);
+    top.point = Vec3(0, p.x.row(1).maxCoeff() + kR, 0);
+    top.normal = Vec3(0, -1, 0);
+    top.velocity = Vec3(0, -speed, 0);
+    return {bottom, top};
+}
+
 // A small fracture: a bonded block crushed between two plates until bonds break. Threaded
 // whatever its size (parallel_min_balls = 0), so that with several threads each one has its
 // share of bonds, contacts and balls, and balls at the shares' edges go through the gather.
 Simulation crushed_block() {
     Particles p = test::fcc_block(4);
     Bonds b = install_bonds(p, 2e-6);
-    const double top_y = p.x.row(1).maxCoeff();
-    WallDef bottom, top;
-    bottom.point = Vec3(0, -kR, 0);
-    bottom.normal = Vec3(0, 1, 0);
-    bottom.velocity = Vec3(0, 0.5, 0);
-    top.point = Vec3(0, top_y + kR, 0);
-    top.normal = Vec3(0, -1, 0);
-    top.velocity = Vec3(0, -0.5, 0);
+    std::vector<WallDef> plates = closing_plates(p, 0.5);
     Material m;  // Table 1 values
     SolverParams sp;
     sp.parallel_min_balls = 0;
-    return Simulation(std::move(p), std::move(b), {bottom, top}, m, sp);
+    return Simulation(std::move(p), std::move(b), std::move(plates), m, sp);
 }
 
 TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
@@ -273,18 +278,11 @@ Simulation colliding_balls() {
     Particles p = test::fcc_block(4, 0.05 * kR);
     for (int b = 0; b < p.size(); ++b)
         p.v.col(b) = 0.5 * Vec3(std::sin(1.3 * b), std::cos(2.1 * b), std::sin(0.7 * b + 1.0));
-    const double top_y = p.x.row(1).maxCoeff();
-    WallDef bottom, top;
-    bottom.point = Vec3(0, -kR, 0);
-    bottom.normal = Vec3(0, 1, 0);
-    bottom.velocity = Vec3(0, 0.2, 0);
-    top.point = Vec3(0, top_y + kR, 0);
-    top.normal = Vec3(0, -1, 0);
-    top.velocity = Vec3(0, -0.2, 0);
+    std::vector<WallDef> plates = closing_plates(p, 0.2);
     SolverParams sp;
     sp.parallel_min_balls = 0;
     sp.damping = 0.0;
-    return Simulation(std::move(p), Bonds{}, {bottom, top}, Material{}, sp);
+    return Simulation(std::move(p), Bonds{}, std::move(plates), Material{}, sp);
 }
 
 TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
