@@ -2,12 +2,12 @@
 //
 // Why not `#pragma omp barrier`: libgomp's barrier wakes its waiters with a futex call every
 // time, even when they are spinning (OMP_WAIT_POLICY=active too), and a step of the solver
-// meets at three such points (the region's start, the barrier, its end). On the project's VM
-// (bench/README.md) an empty region cost 3.1-3.5 us and a barrier 1.5-1.7 us, where this
-// barrier took 0.3 us; and with the kernel's page-table isolation on a CPU without PCID
+// met at three such points (the region's start, the barrier, its end). On the project's VM
+// bench/sync_bench.cpp measures an empty region at 3.1 us and a barrier at 1.4 us, where this
+// barrier takes 0.3 us; and with the kernel's page-table isolation on a CPU without PCID
 // every system call also empties the TLB, which the next pass then refills page by page
-// (3.5 us measured for 5 MB of pages). A step is ~300 us on two threads, so those few
-// microseconds a step were a few percent of it.
+// (about 3 us more to touch 5 MB of pages right after a call). A step is ~300 us on two
+// threads, so those few microseconds a step were a few percent of it (bench/README.md).
 //
 // A waiter spins for a while and then yields its core. With more threads than cores (the
 // tests run three on two) it yields at once: spinning would only keep the late thread off the
