@@ -206,8 +206,8 @@ private:
     BallMotion motion_{};     ///< the balls' arrays as the integration takes them, this step
     bool uniform_ = true;     ///< every ball has the same radius (checked once a call)
     std::vector<BondBreakEvent> broken_;  ///< bonds broken this step, in the order found
-    void bond_pass(int t, bool uniform_radii, std::vector<BondBreakEvent>& broken);
-    void contact_pass(int t, bool uniform_radii);
+    void bond_pass(int t);     // thread t's share of the bonds (step.cpp)
+    void contact_pass(int t);  // thread t's share of the ball contacts
     /// Wall contact c: its force, shear history and load on its ball.
     void wall_contact(int c);
     /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
@@ -215,7 +215,7 @@ private:
     void finish_balls(int b_lo, int b_hi);
     /// Balls [b_lo, b_hi) through the rest of the step: their wall contacts, finish_balls and
     /// the integration.
-    BallMotionResult move_balls(const BallMotion& motion, int b_lo, int b_hi);
+    BallMotionResult move_balls(int b_lo, int b_hi);
     /// How the pair passes' items and the shared balls are split among the threads
     /// (work_split.h), rebalanced every kBalanceEvery steps unless set_work_split fixed them.
     WorkSplit pair_split_, ball_split_;
@@ -304,7 +304,6 @@ private:
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
     bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
-    std::vector<int> broken_now_;
     StageTimes times_;
 };
 

@@ -177,12 +177,12 @@ void Simulation::pair_phase(int t) {
         balls.f.col(b).setZero();
         balls.t.col(b).setZero();
     }
-    bond_pass(t, uniform_, broken_);
+    bond_pass(t);
     lap(t, 1);
-    contact_pass(t, uniform_);
+    contact_pass(t);
     lap(t, 2);
     BallMotionResult moved;
-    for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(motion_, lo, hi));
+    for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(lo, hi));
     motion_parts_[t] = moved;
     pair_split_.add_busy(t, seconds_since(p0));
     lap(t, 3);
@@ -196,8 +196,7 @@ void Simulation::shared_phase(int t) {
     for (const auto& [lo, hi] : shared_) {
         const int len = hi - lo;
         if (s_lo < len && s_hi > 0) {
-            moved = combine(moved, move_balls(motion_, lo + std::max(s_lo, 0),
-                                              lo + std::min(s_hi, len)));
+            moved = combine(moved, move_balls(lo + std::max(s_lo, 0), lo + std::min(s_hi, len)));
         }
         s_lo -= len, s_hi -= len;
     }
@@ -385,15 +384,15 @@ void Simulation::update_direct(int threads) {
     direct_threads_ = threads;
 }
 
-BallMotionResult Simulation::move_balls(const BallMotion& motion, int b_lo, int b_hi) {
+BallMotionResult Simulation::move_balls(int b_lo, int b_hi) {
     if (b_lo >= b_hi) return {};
     for (int e = wall_inc_start_[b_lo]; e < wall_inc_start_[b_hi]; ++e) wall_contact(wall_inc_[e]);
     finish_balls(b_lo, b_hi);
-    return advance_balls(motion, b_lo, b_hi, dt_, params.damping, params.detect_instability);
+    return advance_balls(motion_, b_lo, b_hi, dt_, params.damping, params.detect_instability);
 }
 
-void Simulation::bond_pass(int t, bool uniform,
-                           std::vector<BondBreakEvent>& broken) {
+void Simulation::bond_pass(int t) {
+    const bool uniform = uniform_;
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
     const double tan_phi = std::tan(bp.friction_angle);
@@ -487,12 +486,13 @@ void Simulation::bond_pass(int t, bool uniform,
             const BondBreakEvent e{step, time, b, i, j, mode, balls.x.col(i) + g.arm_i * g.k.n,
                                    g.k.n, stress.sigma, stress.tau};
 #pragma omp critical(fragkit_break_events)
-            broken.push_back(e);
+            broken_.push_back(e);
         }
     }
 }
 
-void Simulation::contact_pass(int t, bool uniform) {
+void Simulation::contact_pass(int t) {
+    const bool uniform = uniform_;
     const LinearContact::Params& cp = material.contact;
     const ContactLaneConstants constants{dt_, cp};
     const int* ci = contacts.i.data();
