@@ -291,16 +291,21 @@ private:
     /// Per bond block: a ball of it is gathered, so the block's loads on that ball go to its
     /// gather slots.
     std::vector<std::uint8_t> gathered_block_;
-    /// A gathered ball's pair loads, one slot per pair in the order finish_balls sums them,
-    /// the ball's own side of the load (-f_j for its i pairs), written by whichever thread
-    /// computes the pair: ball b's are gather_[gather_start_[b] .. gather_start_[b + 1]),
-    /// none for a direct ball. One contiguous run per ball, where the pair blocks would be read
-    /// line by line, several lines a pair, written by the other core.
+    /// A gathered ball's pair loads, one slot per pair, the ball's own side of the load (-f_j
+    /// for its i pairs), written by whichever thread computes the pair. In the order
+    /// finish_balls sums them, ball b's are slots gather_start_[b] .. gather_start_[b + 1]
+    /// (none for a direct ball), and slot k lies at gather_[gather_pos_[k]]. The slots, rather
+    /// than the pair blocks' lane arrays: the gather would read those line by line, several
+    /// lines a pair, written by the other core.
     std::vector<GatherSlot> gather_;
     std::vector<int> gather_start_;
+    /// Where slot k lies: the slots are laid out by the thread that writes them (the one that
+    /// computes the pair), thread 0's first, each thread's in the order above.
+    std::vector<int> gather_pos_;
     /// Per slot, its ball contact (whose fn = 0 means no load and a stale slot), or -1 (a bond).
     std::vector<int> gather_contact_;
-    /// Per bond and per ball contact: the slots of its ball i and ball j, -1 for a direct ball.
+    /// Per bond and per ball contact: where the slots of its ball i and ball j lie in gather_,
+    /// -1 for a direct ball.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
     bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
     int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale

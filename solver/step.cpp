@@ -346,24 +346,40 @@ void Simulation::update_direct(int threads) {
     contact_slot_.assign(contacts.size(), {-1, -1});
     gather_start_.assign(n + 1, 0);
     gather_contact_.clear();
+    std::vector<int> writer;  // per slot, the thread that computes its pair
     for (int b = 0; b < n; ++b) {
         gather_start_[b] = static_cast<int>(gather_contact_.size());
         if (direct_[b]) continue;
         auto add = [&](std::vector<std::array<int, 2>>& slot, const Incidence& inc, int contact) {
-            for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) {
-                slot[inc.as_j[e]][1] = static_cast<int>(gather_contact_.size());
-                gather_contact_.push_back(contact ? inc.as_j[e] : -1);
-            }
-            for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) {
-                slot[p][0] = static_cast<int>(gather_contact_.size());
+            auto one = [&](int p, int side) {
+                slot[p][side] = static_cast<int>(gather_contact_.size());
                 gather_contact_.push_back(contact ? p : -1);
-            }
+                writer.push_back(contact ? contact_owner(p) : owner(blocks, p / BondLanes::kWidth));
+            };
+            for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) one(inc.as_j[e], 1);
+            for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) one(p, 0);
         };
         add(bond_slot_, bond_inc_, 0);
         add(contact_slot_, contact_inc_, 1);
     }
     gather_start_[n] = static_cast<int>(gather_contact_.size());
-    gather_.resize(gather_contact_.size());
+    // Where the slots lie: one region per writing thread, each in the gather's order. In the
+    // gather's order a ball's slots go from one writer to the other at the cut, and the lines
+    // they share were written by both cores at once in the pair phase (false sharing); laid
+    // out by writer, a line is written by one thread only. Two-thread step bench, the layouts
+    // alternating every 200 steps in one run (one-off, 40 rounds, four times): 1.2-2.2% less
+    // time a step when the step was slow (~300-340 us); none when it was fast (~220 us).
+    const int slots = static_cast<int>(gather_contact_.size());
+    std::vector<int> next(threads + 1, 0);  // thread t's next slot, from its region's start
+    for (int w : writer) ++next[w + 1];
+    for (int t = 0; t < threads; ++t) next[t + 1] += next[t];
+    gather_pos_.resize(slots);
+    for (int k = 0; k < slots; ++k) gather_pos_[k] = next[writer[k]]++;
+    for (auto* slot : {&bond_slot_, &contact_slot_})
+        for (auto& sides : *slot)
+            for (int& k : sides)
+                if (k >= 0) k = gather_pos_[k];
+    gather_.resize(slots);
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
     // thread may take), not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
@@ -611,8 +627,9 @@ void Simulation::finish_balls(int b_lo, int b_hi) {
             for (int s = gather_start_[b]; s < gather_start_[b + 1]; ++s) {
                 const int c = gather_contact_[s];
                 if (c >= 0 && contacts.fn[c] == 0.0) continue;
-                f += Vec3(gather_[s].f[0], gather_[s].f[1], gather_[s].f[2]);
-                t += Vec3(gather_[s].t[0], gather_[s].t[1], gather_[s].t[2]);
+                const GatherSlot& slot = gather_[gather_pos_[s]];
+                f += Vec3(slot.f[0], slot.f[1], slot.f[2]);
+                t += Vec3(slot.t[0], slot.t[1], slot.t[2]);
             }
             balls.f.col(b) = f;
             balls.t.col(b) = t;
