@@ -2,11 +2,18 @@
 // reference grain, squeezed between two plates (issue 2's benchmark). Reports the median over
 // repeats of ball-steps and bond-steps per second at each thread count, and the stage split.
 //
-//   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc]
+//   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
+//
+// --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
+// each), R rounds of 200 steps taking turns, each on its own warm copy of the specimen: on a
+// machine whose cores run at different speeds, it shows what each core gives alone and what
+// the two give together (the speed-up against the faster core, and against their mean).
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
 #include <omp.h>
+
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -62,6 +69,67 @@ Simulation make_specimen(const Particles& balls, bool instability_check = true) 
     return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
+// Pins the calling thread to one CPU.
+void pin_to_cpu(int cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+        std::perror("sched_setaffinity");
+        std::exit(1);
+    }
+}
+
+double quantile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
+}
+
+// --per-core: see the file's comment. Each configuration has its own simulation, warmed up
+// first and then advanced in turns, so every round times all three in the same few tenths of
+// a second, and the two-thread copy keeps the shares it has settled on.
+int per_core(const Particles& balls, int rounds) {
+    constexpr long kChunk = 200, kWarmupSteps = 1000;
+    omp_set_num_threads(2);
+#pragma omp parallel
+    pin_to_cpu(omp_get_thread_num());  // the team's threads stay where they are put
+    Simulation on0 = make_specimen(balls), on1 = make_specimen(balls), both = make_specimen(balls);
+    auto run = [](Simulation& sim, int threads, int cpu, long steps) {
+        omp_set_num_threads(threads);
+        pin_to_cpu(cpu);
+        const auto t0 = std::chrono::steady_clock::now();
+        sim.advance(steps);
+        pin_to_cpu(0);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
+    };
+    run(on0, 1, 0, kWarmupSteps);
+    run(on1, 1, 1, kWarmupSteps);
+    run(both, 2, 0, kWarmupSteps);
+    std::vector<double> t0s, t1s, t2s, vs_faster, vs_mean;
+    for (int r = 0; r < rounds; ++r) {
+        t0s.push_back(run(on0, 1, 0, kChunk));
+        t1s.push_back(run(on1, 1, 1, kChunk));
+        t2s.push_back(run(both, 2, 0, kChunk));
+        const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
+        vs_faster.push_back(speed2 / std::max(speed0, speed1));
+        vs_mean.push_back(speed2 / (0.5 * (speed0 + speed1)));
+    }
+    std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
+                kChunk);
+    std::printf("  1 thread on CPU 0 %.1f us/step, on CPU 1 %.1f us/step; 2 threads %.1f us/step\n",
+                1e6 * quantile(t0s, 0.5), 1e6 * quantile(t1s, 0.5), 1e6 * quantile(t2s, 0.5));
+    std::vector<double> slower;  // the slower core's time over the faster one's, per round
+    for (int r = 0; r < rounds; ++r)
+        slower.push_back(std::max(t0s[r], t1s[r]) / std::min(t0s[r], t1s[r]));
+    std::printf("  slower core / faster core, time a step: %.3f (%.3f-%.3f)\n",
+                quantile(slower, 0.5), quantile(slower, 0.1), quantile(slower, 0.9));
+    std::printf("  2 threads' throughput / the faster core's: %.3fx (%.3f-%.3f); / the mean of "
+                "the two cores': %.3fx (%.3f-%.3f)\n",
+                quantile(vs_faster, 0.5), quantile(vs_faster, 0.1), quantile(vs_faster, 0.9),
+                quantile(vs_mean, 0.5), quantile(vs_mean, 0.1), quantile(vs_mean, 0.9));
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +137,7 @@ int main(int argc, char** argv) {
     int repeats = 5;
     double height = 0.032;
     bool fcc = false;
+    int per_core_rounds = 0;
     std::string packing = FRAGKIT_SOURCE_DIR "/../shared/data/packings/packing_D60_H60_seed1.txt";
     for (int a = 1; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
@@ -76,10 +145,12 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--height") && a + 1 < argc) height = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--packing") && a + 1 < argc) packing = argv[++a];
         else if (!std::strcmp(argv[a], "--fcc")) fcc = true;
+        else if (!std::strcmp(argv[a], "--per-core") && a + 1 < argc)
+            per_core_rounds = std::stoi(argv[++a]);
         else {
             std::fprintf(stderr,
                          "usage: %s [--steps N] [--repeats K] [--packing FILE | --fcc "
-                         "[--height H_m]]\n",
+                         "[--height H_m]] [--per-core ROUNDS]\n",
                          argv[0]);
             return 2;
         }
@@ -113,6 +184,13 @@ int main(int argc, char** argv) {
         std::printf("specimen: %s\n  %d balls, %d bonds, %d contact candidates, dt=%.3e s\n",
                     what.c_str(), balls.size(), probe.bonds.size(), probe.contacts.size(),
                     probe.dt());
+    }
+    if (per_core_rounds > 0) {
+        if (omp_get_num_procs() < 2) {
+            std::fprintf(stderr, "--per-core needs two CPUs\n");
+            return 1;
+        }
+        return per_core(balls, per_core_rounds);
     }
     std::printf("steps per run %ld, repeats %d (median reported; the configurations take turns, "
                 "one run of each per round)\n",
@@ -175,9 +253,12 @@ int main(int argc, char** argv) {
                     check ? "speed-up" : "time ratio to the checked run", check ? base / med : med / base);
         double total = 0;
         for (double s : stages[c].seconds) total += s;
+        // Thread 0's time in each stage, as a share and per step (the sum over the repeats).
         std::printf("  stages:");
         for (int s = 0; s < StageTimes::kCount; ++s)
-            std::printf(" %s %.0f%%", StageTimes::names[s], 100 * stages[c].seconds[s] / total);
+            std::printf(" %s %.0f%% (%.1f us)", StageTimes::names[s],
+                        100 * stages[c].seconds[s] / total,
+                        1e6 * stages[c].seconds[s] / (double(steps) * repeats));
         std::printf("\n");
     }
     std::vector<double> ratios;
