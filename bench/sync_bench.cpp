@@ -5,9 +5,15 @@
 // 5 MB (about a step's working set), best of many, with and without a system call before each
 // sweep. Where the kernel's page-table isolation runs without PCID, each call empties the TLB
 // and the sweep refills it page by page.
+// Last, whether the two cores run at the same speed: one fixed piece of arithmetic over 0.5 MB
+// (in each core's own cache, nothing shared), timed on CPU 0 alone, on CPU 1 alone and on both
+// at once, round after round. A two-thread step can go no faster than its slower core allows,
+// while a one-thread run may land on the faster one (fragkit_bench_step --per-core times the
+// step itself the same way).
 //
 //   build/release/bench/fragkit_bench_sync
 #include <omp.h>
+#include <sched.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -37,6 +43,20 @@ double per_call_us(int reps, Body body) {
         rounds.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / reps * 1e6);
     }
     return median(rounds);
+}
+
+// The same read-modify-write sweeps on every call; noinline so that each call runs the same
+// code whatever thread calls it.
+[[gnu::noinline]] void sweep(std::vector<double>& a, int passes) {
+    for (int p = 0; p < passes; ++p)
+        for (double& x : a) x = x * 0.999999 + 1e-9;
+}
+
+void pin_to_cpu(int cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    sched_setaffinity(0, sizeof set, &set);
 }
 
 }  // namespace
@@ -84,5 +104,49 @@ int main() {
     const double warm = sweep_us(false), after_call = sweep_us(true);
     std::printf("one line in each of %zu pages: %.2f us, %.2f us after a system call (%ld)\n", kPages,
                 warm, after_call, sum % 2);
+
+    // Each thread its own buffer, first touched by the thread that sweeps it.
+    constexpr int kRounds = 15, kPasses = 2400;
+    std::vector<double> buffers[2];
+    double alone[2][kRounds], together[2][kRounds];
+#pragma omp parallel num_threads(2)
+    {
+        const int t = omp_get_thread_num();
+        pin_to_cpu(t);
+        buffers[t].assign(65536, 1.0);  // 0.5 MB
+    }
+    for (int r = 0; r < kRounds; ++r) {
+        for (int cpu = 0; cpu < 2; ++cpu) {
+#pragma omp parallel num_threads(2)
+            if (omp_get_thread_num() == cpu) {
+                const auto t0 = Clock::now();
+                sweep(buffers[cpu], kPasses);
+                alone[cpu][r] = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
+            }
+        }
+#pragma omp parallel num_threads(2)
+        {
+            const int t = omp_get_thread_num();
+            const auto t0 = Clock::now();
+            sweep(buffers[t], kPasses);
+            together[t][r] = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
+        }
+    }
+    std::vector<double> ratio_alone, ratio_together;
+    for (int r = 0; r < kRounds; ++r) {
+        ratio_alone.push_back(std::max(alone[0][r], alone[1][r]) / std::min(alone[0][r], alone[1][r]));
+        ratio_together.push_back(std::max(together[0][r], together[1][r]) /
+                                 std::min(together[0][r], together[1][r]));
+    }
+    auto med = [](const double* v) { return median(std::vector<double>(v, v + kRounds)); };
+    std::printf("the same sweep, ms (median of %d rounds): alone CPU 0 %.1f, CPU 1 %.1f; together "
+                "CPU 0 %.1f, CPU 1 %.1f\n",
+                kRounds, med(alone[0]), med(alone[1]), med(together[0]), med(together[1]));
+    std::printf("  slower core / faster core, per round: alone median %.2f (%.2f-%.2f), together "
+                "median %.2f (%.2f-%.2f)\n",
+                median(ratio_alone), *std::min_element(ratio_alone.begin(), ratio_alone.end()),
+                *std::max_element(ratio_alone.begin(), ratio_alone.end()), median(ratio_together),
+                *std::min_element(ratio_together.begin(), ratio_together.end()),
+                *std::max_element(ratio_together.begin(), ratio_together.end()));
     return 0;
 }
