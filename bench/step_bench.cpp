@@ -5,15 +5,13 @@
 //   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
 //
 // --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
-// each), R rounds of 200 steps taking turns, each on its own warm copy of the specimen: on a
+// each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on its own warm copy of the specimen: on a
 // machine whose cores run at different speeds, it shows what each core gives alone and what
 // the two give together (the speed-up against the faster core, and against their mean).
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
 #include <omp.h>
-
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +23,7 @@
 #include "solver/neighbors.h"
 #include "solver/packing_io.h"
 #include "solver/simulation.h"
+#include "cpus.h"
 
 using namespace fragkit;
 
@@ -69,17 +68,6 @@ Simulation make_specimen(const Particles& balls, bool instability_check = true) 
     return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
-// Pins the calling thread to one CPU.
-void pin_to_cpu(int cpu) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    if (sched_setaffinity(0, sizeof set, &set) != 0) {
-        std::perror("sched_setaffinity");
-        std::exit(1);
-    }
-}
-
 double quantile(std::vector<double> v, double q) {
     std::sort(v.begin(), v.end());
     return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
@@ -88,36 +76,38 @@ double quantile(std::vector<double> v, double q) {
 // --per-core: see the file's comment. Each configuration has its own simulation, warmed up
 // first and then advanced in turns, so every round times all three in the same few tenths of
 // a second, and the two-thread copy keeps the shares it has settled on.
-int per_core(const Particles& balls, int rounds) {
+int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     constexpr long kChunk = 200, kWarmupSteps = 1000;
+    const int cpu0 = cpus[0], cpu1 = cpus[1];
     omp_set_num_threads(2);
 #pragma omp parallel
-    pin_to_cpu(omp_get_thread_num());  // the team's threads stay where they are put
+    bench::pin_to_cpu(cpus[omp_get_thread_num()]);  // the team's threads stay where they are put
     Simulation on0 = make_specimen(balls), on1 = make_specimen(balls), both = make_specimen(balls);
-    auto run = [](Simulation& sim, int threads, int cpu, long steps) {
+    auto run = [&](Simulation& sim, int threads, int cpu, long steps) {
         omp_set_num_threads(threads);
-        pin_to_cpu(cpu);
+        bench::pin_to_cpu(cpu);
         const auto t0 = std::chrono::steady_clock::now();
         sim.advance(steps);
-        pin_to_cpu(0);
+        bench::pin_to_cpu(cpu0);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
     };
-    run(on0, 1, 0, kWarmupSteps);
-    run(on1, 1, 1, kWarmupSteps);
-    run(both, 2, 0, kWarmupSteps);
+    run(on0, 1, cpu0, kWarmupSteps);
+    run(on1, 1, cpu1, kWarmupSteps);
+    run(both, 2, cpu0, kWarmupSteps);
     std::vector<double> t0s, t1s, t2s, vs_faster, vs_mean;
     for (int r = 0; r < rounds; ++r) {
-        t0s.push_back(run(on0, 1, 0, kChunk));
-        t1s.push_back(run(on1, 1, 1, kChunk));
-        t2s.push_back(run(both, 2, 0, kChunk));
+        t0s.push_back(run(on0, 1, cpu0, kChunk));
+        t1s.push_back(run(on1, 1, cpu1, kChunk));
+        t2s.push_back(run(both, 2, cpu0, kChunk));
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
         vs_faster.push_back(speed2 / std::max(speed0, speed1));
         vs_mean.push_back(speed2 / (0.5 * (speed0 + speed1)));
     }
     std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
                 kChunk);
-    std::printf("  1 thread on CPU 0 %.1f us/step, on CPU 1 %.1f us/step; 2 threads %.1f us/step\n",
-                1e6 * quantile(t0s, 0.5), 1e6 * quantile(t1s, 0.5), 1e6 * quantile(t2s, 0.5));
+    std::printf("  1 thread on CPU %d %.1f us/step, on CPU %d %.1f us/step; 2 threads %.1f us/step\n",
+                cpu0, 1e6 * quantile(t0s, 0.5), cpu1, 1e6 * quantile(t1s, 0.5),
+                1e6 * quantile(t2s, 0.5));
     std::vector<double> slower;  // the slower core's time over the faster one's, per round
     for (int r = 0; r < rounds; ++r)
         slower.push_back(std::max(t0s[r], t1s[r]) / std::min(t0s[r], t1s[r]));
@@ -186,11 +176,12 @@ int main(int argc, char** argv) {
                     probe.dt());
     }
     if (per_core_rounds > 0) {
-        if (omp_get_num_procs() < 2) {
+        const std::vector<int> cpus = bench::allowed_cpus();
+        if (cpus.size() < 2) {
             std::fprintf(stderr, "--per-core needs two CPUs\n");
             return 1;
         }
-        return per_core(balls, per_core_rounds);
+        return per_core(balls, per_core_rounds, cpus);
     }
     std::printf("steps per run %ld, repeats %d (median reported; the configurations take turns, "
                 "one run of each per round)\n",

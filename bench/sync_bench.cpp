@@ -7,13 +7,12 @@
 // and the sweep refills it page by page.
 // Last, whether the two cores run at the same speed: one fixed piece of arithmetic over 0.5 MB
 // (in each core's own cache, nothing shared), timed on CPU 0 alone, on CPU 1 alone and on both
-// at once, round after round. A two-thread step can go no faster than its slower core allows,
-// while a one-thread run may land on the faster one (fragkit_bench_step --per-core times the
-// step itself the same way).
+// at once (the first two CPUs the process may use), round after round. A two-thread step can
+// go no faster than its slower core allows, while a one-thread run may land on the faster one
+// (fragkit_bench_step --per-core times the step itself the same way).
 //
 //   build/release/bench/fragkit_bench_sync
 #include <omp.h>
-#include <sched.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -22,6 +21,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "cpus.h"
 #include "solver/spin_barrier.h"
 
 namespace {
@@ -52,17 +52,11 @@ double per_call_us(int reps, Body body) {
         for (double& x : a) x = x * 0.999999 + 1e-9;
 }
 
-void pin_to_cpu(int cpu) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    sched_setaffinity(0, sizeof set, &set);
-}
-
 }  // namespace
 
 int main() {
-    if (omp_get_num_procs() < 2) {
+    const std::vector<int> cpus = fragkit::bench::allowed_cpus();
+    if (omp_get_num_procs() < 2 || cpus.size() < 2) {
         std::printf("needs 2 cores\n");
         return 1;
     }
@@ -112,7 +106,7 @@ int main() {
 #pragma omp parallel num_threads(2)
     {
         const int t = omp_get_thread_num();
-        pin_to_cpu(t);
+        fragkit::bench::pin_to_cpu(cpus[t]);
         buffers[t].assign(65536, 1.0);  // 0.5 MB
     }
     for (int r = 0; r < kRounds; ++r) {
@@ -139,9 +133,10 @@ int main() {
                                  std::min(together[0][r], together[1][r]));
     }
     auto med = [](const double* v) { return median(std::vector<double>(v, v + kRounds)); };
-    std::printf("the same sweep, ms (median of %d rounds): alone CPU 0 %.1f, CPU 1 %.1f; together "
-                "CPU 0 %.1f, CPU 1 %.1f\n",
-                kRounds, med(alone[0]), med(alone[1]), med(together[0]), med(together[1]));
+    std::printf("the same sweep, ms (median of %d rounds): alone CPU %d %.1f, CPU %d %.1f; "
+                "together CPU %d %.1f, CPU %d %.1f\n",
+                kRounds, cpus[0], med(alone[0]), cpus[1], med(alone[1]), cpus[0], med(together[0]),
+                cpus[1], med(together[1]));
     std::printf("  slower core / faster core, per round: alone median %.2f (%.2f-%.2f), together "
                 "median %.2f (%.2f-%.2f)\n",
                 median(ratio_alone), *std::min_element(ratio_alone.begin(), ratio_alone.end()),
