@@ -367,7 +367,7 @@ void Simulation::update_direct(int threads) {
     // gather's order a ball's slots go from one writer to the other at the cut, and the lines
     // they share were written by both cores at once in the pair phase (false sharing); laid
     // out by writer, a line is written by one thread only. Two-thread step bench, the layouts
-    // alternating every 200 steps in one run (one-off, 40 rounds, four times): 1.2-2.2% less
+    // alternating every 200 steps in one run (one-off, 40 rounds, five runs): 1.2-2.3% less
     // time a step when the step was slow (~300-340 us); none when it was fast (~220 us).
     const int slots = static_cast<int>(gather_contact_.size());
     std::vector<int> next(threads + 1, 0);  // thread t's next slot, from its region's start
