@@ -5,9 +5,10 @@
 //   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
 //
 // --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
-// each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on its own warm copy of the specimen: on a
-// machine whose cores run at different speeds, it shows what each core gives alone and what
-// the two give together (the speed-up against the faster core, and against their mean).
+// each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on
+// its own warm copy of the specimen: on a machine whose cores run at different speeds, it
+// shows what each core gives alone and what the two give together (the speed-up against the
+// faster core, and against their mean).
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
@@ -68,6 +69,7 @@ Simulation make_specimen(const Particles& balls, bool instability_check = true) 
     return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
+// The q-quantile of v, the nearest element (q = 0.5: the median, the upper one of two).
 double quantile(std::vector<double> v, double q) {
     std::sort(v.begin(), v.end());
     return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
@@ -94,12 +96,15 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     run(on0, 1, cpu0, kWarmupSteps);
     run(on1, 1, cpu1, kWarmupSteps);
     run(both, 2, cpu0, kWarmupSteps);
-    std::vector<double> t0s, t1s, t2s, vs_faster, vs_mean;
+    // Per round: the times a step, the slower core's over the faster one's, and the two
+    // threads' throughput over the faster core's and over the mean of the two.
+    std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean;
     for (int r = 0; r < rounds; ++r) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
         t1s.push_back(run(on1, 1, cpu1, kChunk));
         t2s.push_back(run(both, 2, cpu0, kChunk));
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
+        slower.push_back(std::max(speed0, speed1) / std::min(speed0, speed1));
         vs_faster.push_back(speed2 / std::max(speed0, speed1));
         vs_mean.push_back(speed2 / (0.5 * (speed0 + speed1)));
     }
@@ -108,9 +113,6 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     std::printf("  1 thread on CPU %d %.1f us/step, on CPU %d %.1f us/step; 2 threads %.1f us/step\n",
                 cpu0, 1e6 * quantile(t0s, 0.5), cpu1, 1e6 * quantile(t1s, 0.5),
                 1e6 * quantile(t2s, 0.5));
-    std::vector<double> slower;  // the slower core's time over the faster one's, per round
-    for (int r = 0; r < rounds; ++r)
-        slower.push_back(std::max(t0s[r], t1s[r]) / std::min(t0s[r], t1s[r]));
     std::printf("  slower core / faster core, time a step: %.3f (%.3f-%.3f)\n",
                 quantile(slower, 0.5), quantile(slower, 0.1), quantile(slower, 0.9));
     std::printf("  2 threads' throughput / the faster core's: %.3fx (%.3f-%.3f); / the mean of "
@@ -226,10 +228,7 @@ int main(int argc, char** argv) {
             }
         }
     }
-    auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v[v.size() / 2];
-    };
+    auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
     const Simulation probe = make_specimen(balls);
     const double base = median(secs[0]);
     for (int c = 0; c < kConfigs; ++c) {

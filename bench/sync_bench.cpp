@@ -110,14 +110,15 @@ int main() {
         buffers[t].assign(65536, 1.0);  // 0.5 MB
     }
     for (int r = 0; r < kRounds; ++r) {
+        // Alone: this thread moves to the core, outside any parallel region, so the other
+        // thread is not waiting (spinning) at a barrier meanwhile.
         for (int cpu = 0; cpu < 2; ++cpu) {
-#pragma omp parallel num_threads(2)
-            if (omp_get_thread_num() == cpu) {
-                const auto t0 = Clock::now();
-                sweep(buffers[cpu], kPasses);
-                alone[cpu][r] = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
-            }
+            fragkit::bench::pin_to_cpu(cpus[cpu]);
+            const auto t0 = Clock::now();
+            sweep(buffers[cpu], kPasses);
+            alone[cpu][r] = std::chrono::duration<double>(Clock::now() - t0).count() * 1e3;
         }
+        fragkit::bench::pin_to_cpu(cpus[0]);
 #pragma omp parallel num_threads(2)
         {
             const int t = omp_get_thread_num();
