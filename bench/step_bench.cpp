@@ -220,10 +220,9 @@ int main(int argc, char** argv) {
                         threads, sim.events.size(), sim.neighbour_rebuilds(),
                         static_cast<unsigned long long>(sim.state_hash()));
             if (threads > 1) {
-                std::printf("  [%d threads] shares at the end (pairs / balls):", threads);
+                std::printf("  [%d threads] shares of the pairs at the end:", threads);
                 for (int t = 0; t < threads; ++t)
-                    std::printf(" %.3f/%.3f", sim.pair_split().fraction(t),
-                                sim.ball_split().fraction(t));
+                    std::printf(" %.3f", sim.pair_split().fraction(t));
                 std::printf("\n");
             }
         }

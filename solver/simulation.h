@@ -11,6 +11,7 @@
 #include "ball_motion.h"
 #include "bond_lanes.h"
 #include "bonds.h"
+#include "chunk_queue.h"
 #include "events.h"
 #include "particles.h"
 #include "spin_barrier.h"
@@ -152,10 +153,9 @@ public:
     /// thread the steps will run with) instead of following their measured speeds. The state
     /// does not depend on the split: tests use this to show it.
     void set_work_split(const std::vector<double>& fractions);
-    /// The current shares: of the bonds (the ball contacts are cut at the same balls) and of
-    /// the balls shared between threads (step.cpp).
+    /// The threads' current shares of the bonds (the ball contacts are cut at the same balls;
+    /// the balls shared between threads go to whichever thread is free, step.cpp).
     const WorkSplit& pair_split() const { return pair_split_; }
-    const WorkSplit& ball_split() const { return ball_split_; }
 
     // Diagnostics, computed on demand (not in the step).
     double kinetic_energy() const;  ///< translational + rotational [J]
@@ -216,9 +216,9 @@ private:
     /// Balls [b_lo, b_hi) through the rest of the step: their wall contacts, finish_balls and
     /// the integration.
     BallMotionResult move_balls(int b_lo, int b_hi);
-    /// How the pair passes' items and the shared balls are split among the threads
-    /// (work_split.h), rebalanced every kBalanceEvery steps unless set_work_split fixed them.
-    WorkSplit pair_split_, ball_split_;
+    /// How the pair passes' items are split among the threads (work_split.h), rebalanced
+    /// every kBalanceEvery steps unless set_work_split fixed them.
+    WorkSplit pair_split_;
     bool balance_ = true;
     int balance_steps_ = 0;
     static constexpr int kBalanceEvery = 200;
@@ -283,10 +283,19 @@ private:
     std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
     std::vector<std::vector<int>> direct_zero_;  ///< per thread: the direct balls it sums
     std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
-    /// Per thread, its own balls as runs [first, second), moved before the barrier (step.cpp).
+    /// Per thread, its own balls as runs [first, second), moved in its pair phase (step.cpp).
     std::vector<std::vector<std::pair<int, int>>> own_;
-    std::vector<std::pair<int, int>> shared_;  ///< the other balls, as runs [first, second)
-    int shared_count_ = 0;                     ///< balls in shared_
+    /// The other balls, as runs [first, second) of at most kChunkBalls, in ball order; chunk k
+    /// of the shared phase is runs chunk_start_[k] .. chunk_start_[k + 1] (kChunkBalls balls,
+    /// the last one fewer), taken from queue_.
+    std::vector<std::pair<int, int>> shared_;
+    std::vector<int> chunk_start_;
+    ChunkQueue queue_;
+    /// Two-thread step bench, chunks of 64 balls against the shared balls split in fixed
+    /// shares after a barrier, alternating every 200 steps in one run (one-off, 58 rounds, five
+    /// runs): 1.3-2.5% less time a step. Chunks of 8-40 balls gained 0.6-1.8% (bench/README.md).
+    static constexpr int kChunkBalls = 64;
+    bool spin_waits_ = true;  ///< each thread has a core (a waiter spins before it yields)
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
     /// Per bond block: a ball of it is gathered, so the block's loads on that ball go to its
     /// gather slots.

@@ -86,9 +86,11 @@ struct LoadSink {
 //   -- barrier --
 //   pair_phase   (each thread) its share of the bonds, then of the ball contacts, writing
 //                each pair's load to a ball summed on the fly or to a gathered ball's slot;
-//                then its own balls: wall contacts, resultant, integration
-//   -- barrier --
-//   shared_phase (each thread) its share of the shared balls: gathered, then moved
+//                it arrives (its slots are written); then its own balls: wall contacts,
+//                resultant, integration
+//   -- every thread has arrived --
+//   shared_phase (each thread) chunks of the shared balls, gathered and moved, while any are
+//                left (chunk_queue.h)
 //   -- barrier --
 //   end_step     (thread 0) the walls' totals, the step's checks, the break events
 //
@@ -97,10 +99,13 @@ struct LoadSink {
 // the loads back. Such balls (and balls with no pairs) are the thread's own, moved in its pair
 // phase: no other thread reads them then, since none of their pairs is in another thread's
 // shares. The shared balls, whose pairs are in two threads' shares (one layer of balls at
-// each cut between shares; with one thread there are none), are split by ball_split_ and
-// gathered from their slots in pair order. Every sum is formed in the same order whatever the
-// thread count and the shares, so the state is bitwise the same for any number of threads,
-// and the shares are free to follow the threads' measured speeds (work_split.h).
+// each cut between shares; with one thread there are none), are gathered from their slots in
+// pair order by whichever thread takes their chunk. They need only the pair loads, so a
+// thread may start on them once every thread has arrived, while a late one still moves its
+// own balls (which neither read nor write a shared ball). Every sum is formed in the same
+// order whatever the thread count and the shares, so the state is bitwise the same for any
+// number of threads, and the shares are free to follow the threads' measured speeds
+// (work_split.h).
 std::uint32_t Simulation::advance(long steps) {
     if (steps <= 0) return kStepOk;
     // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
@@ -126,7 +131,10 @@ std::uint32_t Simulation::advance(long steps) {
 #pragma omp parallel if (parallel)
     {
         const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-        if (t == 0) barrier_.reset(threads, threads <= omp_get_num_procs());
+        if (t == 0) {
+            spin_waits_ = threads <= omp_get_num_procs();  // a system call: once a call
+            barrier_.reset(threads, spin_waits_);
+        }
 #pragma omp barrier
         for (long s = 0; s < steps; ++s) {
             if (t == 0) {
@@ -140,7 +148,7 @@ std::uint32_t Simulation::advance(long steps) {
             barrier_.wait();
             if (status != kStepOk) break;  // every thread reads the same status
             pair_phase(t);
-            barrier_.wait();
+            queue_.wait_arrivals();
             lap(t, 4);
             shared_phase(t);
             barrier_.wait();
@@ -163,6 +171,7 @@ std::uint32_t Simulation::begin_step(int threads) {
         status |= kStepTimestepTooLarge;
     if (status == kStepOk && direct_threads_ != threads) update_direct(threads);
     motion_parts_.assign(threads, BallMotionResult{});
+    queue_.reset(threads, std::max(0, static_cast<int>(chunk_start_.size()) - 1), spin_waits_);
     motion_ = {balls.x.data(),        balls.v.data(),           balls.w.data(),
                balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
                move_limit2_.data(),   balls.inv_mass.data(),    balls.inv_inertia.data(),
@@ -180,6 +189,7 @@ void Simulation::pair_phase(int t) {
     bond_pass(t);
     lap(t, 1);
     contact_pass(t);
+    queue_.arrive();
     lap(t, 2);
     BallMotionResult moved;
     for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(lo, hi));
@@ -189,19 +199,11 @@ void Simulation::pair_phase(int t) {
 }
 
 void Simulation::shared_phase(int t) {
-    const auto p0 = Clock::now();
     BallMotionResult moved = motion_parts_[t];
-    // This thread's share of the shared balls, counted along shared_ (ball order).
-    auto [s_lo, s_hi] = ball_split_.share(shared_count_, t);
-    for (const auto& [lo, hi] : shared_) {
-        const int len = hi - lo;
-        if (s_lo < len && s_hi > 0) {
-            moved = combine(moved, move_balls(lo + std::max(s_lo, 0), lo + std::min(s_hi, len)));
-        }
-        s_lo -= len, s_hi -= len;
-    }
+    for (int k; (k = queue_.next(t)) >= 0;)
+        for (int r = chunk_start_[k]; r < chunk_start_[k + 1]; ++r)
+            moved = combine(moved, move_balls(shared_[r].first, shared_[r].second));
     motion_parts_[t] = moved;
-    ball_split_.add_busy(t, seconds_since(p0));
 }
 
 std::uint32_t Simulation::end_step() {
@@ -209,7 +211,6 @@ std::uint32_t Simulation::end_step() {
     if (balance_ && motion_parts_.size() > 1 && ++balance_steps_ >= kBalanceEvery) {
         balance_steps_ = 0;
         if (pair_split_.rebalance()) direct_threads_ = 0;
-        ball_split_.rebalance();
     }
     // The walls' totals, in wall-contact order.
     for (Wall& w : walls) {
@@ -262,7 +263,6 @@ void Simulation::lap(int t, int stage) {
 
 void Simulation::set_work_split(const std::vector<double>& fractions) {
     pair_split_.set(fractions);
-    ball_split_.set(fractions);
     balance_ = false;
     direct_threads_ = 0;
 }
@@ -272,7 +272,6 @@ void Simulation::update_direct(int threads) {
     const int blocks = (bonds.size() + BondLanes::kWidth - 1) / BondLanes::kWidth;
     if (pair_split_.threads() != threads) {
         pair_split_.reset(threads);
-        ball_split_.reset(threads);
         balance_steps_ = 0;
     }
     // The thread whose share of `count` items holds item k.
@@ -391,12 +390,23 @@ void Simulation::update_direct(int threads) {
                 std::fill(taken.begin() + lo, taken.begin() + hi, 1);
                 own_[t].emplace_back(lo, hi);
             });
+    // The shared balls as runs of at most kChunkBalls, grouped into chunks of as many balls.
     shared_.clear();
-    shared_count_ = 0;
+    chunk_start_.assign(1, 0);
+    int in_chunk = 0;
     for_each_run(n, [&](int k) { return !taken[k]; }, [&](int lo, int hi) {
-        shared_.emplace_back(lo, hi);
-        shared_count_ += hi - lo;
+        while (lo < hi) {
+            const int len = std::min(hi - lo, kChunkBalls - in_chunk);
+            shared_.emplace_back(lo, lo + len);
+            lo += len;
+            in_chunk += len;
+            if (in_chunk == kChunkBalls) {
+                chunk_start_.push_back(static_cast<int>(shared_.size()));
+                in_chunk = 0;
+            }
+        }
     });
+    if (in_chunk > 0) chunk_start_.push_back(static_cast<int>(shared_.size()));
     direct_threads_ = threads;
 }
 
