@@ -10,11 +10,11 @@
 // of its own, so an owner's takes stay in its own cache and only a thief's move the line.
 #pragma once
 
-#include <sched.h>
-
 #include <atomic>
 #include <cstdint>
 #include <memory>
+
+#include "spin_barrier.h"
 
 namespace fragkit {
 
@@ -33,13 +33,13 @@ public:
             shares_ = std::make_unique<Share[]>(threads);
             threads_ = threads;
         }
-        for (int t = 0; t < threads; ++t) {
-            const auto lo = static_cast<std::uint64_t>(static_cast<long>(chunks) * t / threads);
-            const auto hi = static_cast<std::uint64_t>(static_cast<long>(chunks) * (t + 1) / threads);
-            shares_[t].span.store(lo | hi << 32, std::memory_order_relaxed);
-        }
+        auto cut = [&](int t) {
+            return static_cast<std::uint64_t>(static_cast<long>(chunks) * t / threads);
+        };
+        for (int t = 0; t < threads; ++t)
+            shares_[t].span.store(cut(t) | cut(t + 1) << 32, std::memory_order_relaxed);
         arrived_.store(0, std::memory_order_relaxed);
-        spins_ = spin ? kSpins : 0;
+        spins_ = spin ? kSpinsBeforeYield : 0;
     }
 
     /// The calling thread's part of what the chunks need is written (release: a thread that
@@ -47,12 +47,7 @@ public:
     void arrive() { arrived_.fetch_add(1, std::memory_order_release); }
     /// Returns once every thread has arrived.
     void wait_arrivals() const {
-        for (int spins = 0; arrived_.load(std::memory_order_acquire) < threads_; ++spins) {
-            if (spins < spins_)
-                relax();
-            else
-                sched_yield();  // more threads than cores: let the late one run (spin_barrier.h)
-        }
+        spin_until([&] { return arrived_.load(std::memory_order_acquire) >= threads_; }, spins_);
     }
 
     /// A chunk for thread t: the front of its own share, else the back of another thread's;
@@ -80,12 +75,6 @@ private:
                 return static_cast<int>(front ? lo : hi - 1);
         }
     }
-    static void relax() {
-#if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
-#endif
-    }
-    static constexpr int kSpins = 1 << 14;  // as SpinBarrier's
     std::unique_ptr<Share[]> shares_;
     int threads_ = 0;
     int spins_ = 0;

@@ -20,6 +20,26 @@
 
 namespace fragkit {
 
+/// About 0.5-1 ms of pause instructions: longer than the threads' usual difference in pace
+/// within a step, short enough that an oversubscribed core is soon handed over.
+inline constexpr int kSpinsBeforeYield = 1 << 14;
+
+/// Returns once done() holds: checks it between pause instructions `spins` times, then
+/// yields the core between checks (with more threads than cores, spinning would only keep
+/// the thread being waited for off the core it needs).
+template <class Done>
+void spin_until(Done done, int spins) {
+    for (int k = 0; !done(); ++k) {
+        if (k < spins) {
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#endif
+        } else {
+            sched_yield();
+        }
+    }
+}
+
 class SpinBarrier {
 public:
     SpinBarrier() = default;
@@ -34,7 +54,7 @@ public:
     /// yielding) or not; call before they first wait, not while any waits.
     void reset(int threads, bool spin) {
         threads_ = threads;
-        spins_ = spin ? kSpins : 0;
+        spins_ = spin ? kSpinsBeforeYield : 0;
         arrived_.store(0, std::memory_order_relaxed);
     }
 
@@ -50,27 +70,15 @@ public:
             generation_.store(generation + 1, std::memory_order_release);
             return;
         }
-        for (int spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
-            if (spins < spins_)
-                relax();
-            else
-                sched_yield();
-        }
+        spin_until([&] { return generation_.load(std::memory_order_acquire) != generation; },
+                   spins_);
     }
 
 private:
-    // About 0.5-1 ms of pause instructions: longer than the threads' usual difference in
-    // pace within a step, short enough that an oversubscribed core is soon handed over.
-    static constexpr int kSpins = 1 << 14;
-    static void relax() {
-#if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
-#endif
-    }
     alignas(64) std::atomic<int> arrived_{0};
     alignas(64) std::atomic<unsigned> generation_{0};
     alignas(64) int threads_ = 1;
-    int spins_ = kSpins;
+    int spins_ = kSpinsBeforeYield;
 };
 
 }  // namespace fragkit
