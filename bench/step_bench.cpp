@@ -8,17 +8,22 @@
 // each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on
 // its own warm copy of the specimen: on a machine whose cores run at different speeds, it
 // shows what each core gives alone and what the two give together (the speed-up against the
-// faster core, and against their mean).
+// faster core, and against their mean). Each round also runs the two one-thread copies at
+// once, one on each core: two threads that never wait for each other and share nothing, the
+// most two threads can give on this job on this machine (the cores still share the caches,
+// the memory and the host). The two-thread run is then given as a share of that.
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "solver/neighbors.h"
@@ -93,20 +98,58 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         bench::pin_to_cpu(cpu0);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
     };
+    // The two one-thread copies at once, one on each core, with nothing shared: what the two
+    // cores give together on this job when no step waits for the other core (their shared
+    // caches, memory and the host still count). Each advances in short bursts until the first
+    // to reach `steps` stops both, so both run loaded for the whole window; each time a step
+    // is its own window's length over its steps.
+    auto run_apart = [&](long steps) {
+        std::atomic<int> ready{0};
+        std::atomic<bool> stop{false};
+        double per_step[2];
+        auto body = [&](int k) {
+            Simulation& sim = k == 0 ? on0 : on1;
+            bench::pin_to_cpu(k == 0 ? cpu0 : cpu1);
+            omp_set_num_threads(1);
+            ready.fetch_add(1);
+            while (ready.load() < 2) {
+            }
+            constexpr long kBurst = 10;
+            long done = 0;
+            const auto t0 = std::chrono::steady_clock::now();
+            while (!stop.load(std::memory_order_relaxed)) {
+                sim.advance(kBurst);
+                done += kBurst;
+                if (done >= steps) stop.store(true);
+            }
+            per_step[k] =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / done;
+        };
+        std::thread other(body, 1);
+        body(0);
+        other.join();
+        bench::pin_to_cpu(cpu0);
+        return std::pair{per_step[0], per_step[1]};
+    };
     run(on0, 1, cpu0, kWarmupSteps);
     run(on1, 1, cpu1, kWarmupSteps);
     run(both, 2, cpu0, kWarmupSteps);
     // Per round: the times a step, the slower core's over the faster one's, and the two
     // threads' throughput over the faster core's and over the mean of the two.
-    std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean;
+    // Apart: the two copies' summed throughput over the faster core's alone (the most two
+    // threads could give), and the two threads' over that sum (the share of it they give).
+    std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean, apart, of_apart;
     for (int r = 0; r < rounds; ++r) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
         t1s.push_back(run(on1, 1, cpu1, kChunk));
         t2s.push_back(run(both, 2, cpu0, kChunk));
+        const auto [a0, a1] = run_apart(kChunk);
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
         slower.push_back(std::max(speed0, speed1) / std::min(speed0, speed1));
         vs_faster.push_back(speed2 / std::max(speed0, speed1));
         vs_mean.push_back(speed2 / (0.5 * (speed0 + speed1)));
+        apart.push_back((1 / a0 + 1 / a1) / std::max(speed0, speed1));
+        of_apart.push_back(speed2 / (1 / a0 + 1 / a1));
     }
     std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
                 kChunk);
@@ -119,6 +162,10 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
                 "the two cores': %.3fx (%.3f-%.3f)\n",
                 quantile(vs_faster, 0.5), quantile(vs_faster, 0.1), quantile(vs_faster, 0.9),
                 quantile(vs_mean, 0.5), quantile(vs_mean, 0.1), quantile(vs_mean, 0.9));
+    std::printf("  two one-thread copies at once, one a core, / the faster core's: %.3fx "
+                "(%.3f-%.3f); 2 threads / the two copies: %.3f (%.3f-%.3f)\n",
+                quantile(apart, 0.5), quantile(apart, 0.1), quantile(apart, 0.9),
+                quantile(of_apart, 0.5), quantile(of_apart, 0.1), quantile(of_apart, 0.9));
     return 0;
 }
 
