@@ -90,6 +90,16 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
 #pragma omp parallel
     bench::pin_to_cpu(cpus[omp_get_thread_num()]);  // the team's threads stay where they are put
     Simulation on0 = make_specimen(balls), on1 = make_specimen(balls), both = make_specimen(balls);
+    // The halves in ball order, where the two threads' shares of the pairs split the specimen
+    // (balls are in spatial order): each core's working set when two threads share one copy.
+    const int n = balls.size();
+    auto half = [&](int lo, int hi) {
+        std::vector<Vec3> x;
+        for (int b = lo; b < hi; ++b) x.push_back(balls.x.col(b));
+        return make_specimen(Particles::make(
+            x, std::vector<double>(balls.radius.data() + lo, balls.radius.data() + hi), 2400.0));
+    };
+    Simulation half0 = half(0, n / 2), half1 = half(n / 2, n);
     auto run = [&](Simulation& sim, int threads, int cpu, long steps) {
         omp_set_num_threads(threads);
         bench::pin_to_cpu(cpu);
@@ -103,12 +113,12 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     // caches, memory and the host still count). Each advances in short bursts until the first
     // to reach `steps` stops both, so both run loaded for the whole window; each time a step
     // is its own window's length over its steps.
-    auto run_apart = [&](long steps) {
+    auto run_apart = [&](Simulation& sim0, Simulation& sim1, long steps) {
         std::atomic<int> ready{0};
         std::atomic<bool> stop{false};
         double per_step[2];
         auto body = [&](int k) {
-            Simulation& sim = k == 0 ? on0 : on1;
+            Simulation& sim = k == 0 ? sim0 : sim1;
             bench::pin_to_cpu(k == 0 ? cpu0 : cpu1);
             omp_set_num_threads(1);
             ready.fetch_add(1);
@@ -134,22 +144,30 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     run(on0, 1, cpu0, kWarmupSteps);
     run(on1, 1, cpu1, kWarmupSteps);
     run(both, 2, cpu0, kWarmupSteps);
+    run_apart(half0, half1, kWarmupSteps);
     // Per round: the times a step, the slower core's over the faster one's, and the two
     // threads' throughput over the faster core's and over the mean of the two.
     // Apart: the two copies' summed throughput over the faster core's alone (the most two
     // threads could give), and the two threads' over that sum (the share of it they give).
-    std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean, apart, of_apart;
+    // The halves' throughput is counted in bond-steps, as the whole's.
+    std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean, apart, of_apart, halves,
+        of_halves;
+    const double bonds = both.bonds.size();
     for (int r = 0; r < rounds; ++r) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
         t1s.push_back(run(on1, 1, cpu1, kChunk));
         t2s.push_back(run(both, 2, cpu0, kChunk));
-        const auto [a0, a1] = run_apart(kChunk);
+        const auto [a0, a1] = run_apart(on0, on1, kChunk);
+        const auto [h0, h1] = run_apart(half0, half1, kChunk);
+        const double halves_rate = (half0.bonds.size() / h0 + half1.bonds.size() / h1) / bonds;
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
         slower.push_back(std::max(speed0, speed1) / std::min(speed0, speed1));
         vs_faster.push_back(speed2 / std::max(speed0, speed1));
         vs_mean.push_back(speed2 / (0.5 * (speed0 + speed1)));
         apart.push_back((1 / a0 + 1 / a1) / std::max(speed0, speed1));
         of_apart.push_back(speed2 / (1 / a0 + 1 / a1));
+        halves.push_back(halves_rate / std::max(speed0, speed1));
+        of_halves.push_back(speed2 / halves_rate);
     }
     std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
                 kChunk);
@@ -166,6 +184,11 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
                 "(%.3f-%.3f); 2 threads / the two copies: %.3f (%.3f-%.3f)\n",
                 quantile(apart, 0.5), quantile(apart, 0.1), quantile(apart, 0.9),
                 quantile(of_apart, 0.5), quantile(of_apart, 0.1), quantile(of_apart, 0.9));
+    std::printf("  the two halves at once (%d and %d bonds), bond-steps / the faster core's: "
+                "%.3fx (%.3f-%.3f); 2 threads / the two halves: %.3f (%.3f-%.3f)\n",
+                half0.bonds.size(), half1.bonds.size(), quantile(halves, 0.5),
+                quantile(halves, 0.1), quantile(halves, 0.9), quantile(of_halves, 0.5),
+                quantile(of_halves, 0.1), quantile(of_halves, 0.9));
     return 0;
 }
 
