@@ -169,6 +169,23 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         halves.push_back(halves_rate / std::max(speed0, speed1));
         of_halves.push_back(speed2 / halves_rate);
     }
+    // Thread 0's stages (on CPU 0 in each), a step over every step it ran, warm-up included:
+    // what the two-thread step does beyond its half of the work.
+    std::printf("thread 0's stages on CPU %d, us a step:\n", cpu0);
+    const std::pair<const char*, const Simulation*> staged[] = {
+        {"1 thread", &on0}, {"2 threads", &both}, {"first half", &half0}};
+    for (const auto& [name, sim] : staged) {
+        std::printf("  %-10s", name);
+        double total = 0;
+        for (int st = 0; st < StageTimes::kCount; ++st) {
+            const double us = 1e6 * sim->stage_times().seconds[st] / sim->step;
+            total += us;
+            std::printf(" %s %.1f", StageTimes::names[st], us);
+        }
+        std::printf(" (total %.1f)\n", total);
+    }
+    std::printf("  2 threads' shares of the pairs: %.3f %.3f\n", both.pair_split().fraction(0),
+                both.pair_split().fraction(1));
     std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
                 kChunk);
     std::printf("  1 thread on CPU %d %.1f us/step, on CPU %d %.1f us/step; 2 threads %.1f us/step\n",
