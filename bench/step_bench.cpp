@@ -8,10 +8,12 @@
 // each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on
 // its own warm copy of the specimen: on a machine whose cores run at different speeds, it
 // shows what each core gives alone and what the two give together (the speed-up against the
-// faster core, and against their mean). Each round also runs the two one-thread copies at
-// once, one on each core: two threads that never wait for each other and share nothing, the
-// most two threads can give on this job on this machine (the cores still share the caches,
-// the memory and the host). The two-thread run is then given as a share of that.
+// faster core, and against their mean). Each round also runs two controls at once, one part
+// on each core, the parts never waiting for each other and sharing nothing (the cores still
+// share the caches, the memory and the host): the two one-thread copies, and the specimen's
+// two halves in ball order (each core's working set when two threads share one copy). They
+// show what the two cores give on this job with no cost of splitting it, and the two-thread
+// run is also given as a share of each. Last, thread 0's stages on CPU 0 in each setting.
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
