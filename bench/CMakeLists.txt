@@ -7,3 +7,6 @@ add_executable(fragkit_bench_neighbours neighbours_bench.cpp)
 target_link_libraries(fragkit_bench_neighbours PRIVATE fragkit::history fragkit::solver fragkit_warnings)
 add_executable(fragkit_bench_sync sync_bench.cpp)
 target_link_libraries(fragkit_bench_sync PRIVATE fragkit::solver fragkit_warnings)
+
+add_executable(fragkit_bench_motion motion_bench.cpp)
+target_link_libraries(fragkit_bench_motion PRIVATE fragkit::solver fragkit_warnings)

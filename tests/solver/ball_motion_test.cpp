@@ -1,6 +1,7 @@
 // The integration loop's copies per instruction set (isa.h) give the baseline copy's bits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <random>
@@ -86,6 +87,34 @@ TEST(BallMotion, EveryInstructionSetGivesTheBaselineBits) {
         EXPECT_EQ(after.x[3 * 1001 + d], before.x[3 * 1001 + d]);   // ball 1001: kHi
         EXPECT_EQ(after.v[3 * 11 + d], before.v[3 * 11 + d]);       // ball 11: fixed
         EXPECT_NE(after.x[3 * 12 + d], before.x[3 * 12 + d]);       // ball 12: moved
+    }
+}
+
+TEST(BallMotion, RunsOfAnyLengthGiveOneCallsBits) {
+    // advance_balls sends runs shorter than 20 balls to the baseline copy and longer ones to
+    // the best: balls moved in runs of 1 to 45 (both sides of the switch, in turn) end as one
+    // baseline call over them all leaves them, and the runs' maxima combine to its maxima.
+    constexpr int kBalls = 1003, kLo = 5, kHi = 1001;
+    const AdvanceBallsKernel baseline = advance_balls_kernel(Isa::kBaseline);
+    Balls want = random_balls(kBalls, 11), got = random_balls(kBalls, 11);
+    BallMotion wm = want.motion(), gm = got.motion();
+    const BallMotionResult r0 = baseline(wm, kLo, kHi, 1e-6, 0.7, true);
+    BallMotionResult r{};
+    int runs = 0;
+    for (int lo = kLo, len = 1; lo < kHi; lo += len, len = len % 45 + 1, ++runs) {
+        const BallMotionResult part = advance_balls(gm, lo, std::min(kHi, lo + len), 1e-6, 0.7, true);
+        r.max_excess = std::max(r.max_excess, part.max_excess);
+        r.ke_max = std::max(r.ke_max, part.ke_max);
+        r.finite = r.finite && part.finite;
+    }
+    EXPECT_GT(runs, 40);
+    EXPECT_EQ(bits(r.max_excess), bits(r0.max_excess));
+    EXPECT_EQ(bits(r.ke_max), bits(r0.ke_max));
+    EXPECT_TRUE(r.finite);
+    for (int k = 0; k < 3 * kBalls; ++k) {
+        ASSERT_EQ(bits(got.x[k]), bits(want.x[k])) << "x " << k;
+        ASSERT_EQ(bits(got.v[k]), bits(want.v[k])) << "v " << k;
+        ASSERT_EQ(bits(got.w[k]), bits(want.w[k])) << "w " << k;
     }
 }
 
