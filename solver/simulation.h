@@ -45,6 +45,11 @@ struct SolverParams {
     /// than it saves, and on a busy machine a waiting partner thread costs far more. Results do
     /// not depend on it (step.cpp); tests set 0 to run small specimens through the threaded path.
     int parallel_min_balls = 2048;
+    /// Sum each ball's pair loads from its last pair to its first instead of in pair order
+    /// (step.cpp, update_direct). Faster on several threads: at each cut between the threads'
+    /// shares only the loads across it then cross between the cores. It rounds differently,
+    /// so it gives other histories than the default (each the same for any thread count).
+    bool reversed_sums = false;
 };
 
 /// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.
@@ -280,8 +285,10 @@ private:
     /// wall_inc_start_[b + 1]).
     std::vector<int> wall_inc_start_, wall_inc_;
     std::vector<BallMotionResult> motion_parts_;  ///< per thread, from the integration
-    std::vector<std::uint8_t> direct_;  ///< per ball: summed by the pair passes (step.cpp)
-    std::vector<std::vector<int>> direct_zero_;  ///< per thread: the direct balls it sums
+    /// Per ball: it has pairs, and the pair passes begin its sum on the fly (step.cpp).
+    std::vector<std::uint8_t> has_sum_;
+    /// Per thread: the balls whose sums it begins, zeroed before its passes.
+    std::vector<std::vector<int>> sum_zero_;
     std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
     /// Per thread, its own balls as runs [first, second), moved in its pair phase (step.cpp).
     std::vector<std::vector<std::pair<int, int>>> own_;
@@ -297,13 +304,13 @@ private:
     static constexpr int kChunkBalls = 64;
     bool spin_waits_ = true;  ///< each thread has a core (a waiter spins before it yields)
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
-    /// Per bond block: a ball of it is gathered, so the block's loads on that ball go to its
-    /// gather slots.
+    /// Per bond block: a bond of it has a slot on one side.
     std::vector<std::uint8_t> gathered_block_;
-    /// A gathered ball's pair loads, one slot per pair, the ball's own side of the load (-f_j
-    /// for its i pairs), written by whichever thread computes the pair. In the order
-    /// finish_balls sums them, ball b's are slots gather_start_[b] .. gather_start_[b + 1]
-    /// (none for a direct ball), and slot k lies at gather_[gather_pos_[k]]. The slots, rather
+    /// The pair loads that a ball's sums take after the pair passes, one slot per pair, the
+    /// ball's own side of the load (-f_j for its i pairs), written by whichever thread
+    /// computes the pair. In the order finish_balls adds them, ball b's are slots
+    /// gather_start_[b] .. gather_start_[b + 1] (none for most balls), and slot k lies at
+    /// gather_[gather_pos_[k]]. The slots, rather
     /// than the pair blocks' lane arrays: the gather would read those line by line, several
     /// lines a pair, written by the other core.
     std::vector<GatherSlot> gather_;
@@ -314,10 +321,10 @@ private:
     /// Per slot, its ball contact (whose fn = 0 means no load and a stale slot), or -1 (a bond).
     std::vector<int> gather_contact_;
     /// Per bond and per ball contact: where the slots of its ball i and ball j lie in gather_,
-    /// -1 for a direct ball.
+    /// -1 where the pair pass adds the load to the ball's sum directly.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
     bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
-    int direct_threads_ = 0;            ///< the thread count direct_ is for; 0 = stale
+    int direct_threads_ = 0;  ///< the thread count the sums' tables are for; 0 = stale
     StageTimes times_;
 };
 

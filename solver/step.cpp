@@ -55,17 +55,17 @@ void for_each_run(int n, In in, Add add) {
     }
 }
 
-// Where the pair passes put a pair's load on one of its balls: added to the ball's force and
-// torque when the ball is summed directly, else written to the ball's gather slot for that
-// pair (the ball's thread adds the slots after the barrier, in the same order).
+// Where the pair passes put a pair's load on one of its balls: added to the ball's sum (its
+// bond sum or its contact sum) when the pair is in the part of the ball's sum that the
+// computing thread forms on the fly (slot -1), else written to the ball's gather slot for
+// that pair (added to the sum after every thread has arrived, in the same order).
 struct LoadSink {
     double* ball_f;
     double* ball_t;
-    const std::uint8_t* direct;
     GatherSlot* gather;
     void add(int ball, int slot, double fx, double fy, double fz, double tx, double ty,
              double tz) const {
-        if (direct[ball]) {
+        if (slot < 0) {
             double* f = ball_f + 3 * ball;
             double* t = ball_t + 3 * ball;
             f[0] += fx, f[1] += fy, f[2] += fz;
@@ -182,7 +182,7 @@ std::uint32_t Simulation::begin_step(int threads) {
 
 void Simulation::pair_phase(int t) {
     const auto p0 = Clock::now();
-    for (int b : direct_zero_[t]) {
+    for (int b : sum_zero_[t]) {
         balls.f.col(b).setZero();
         balls.t.col(b).setZero();
     }
@@ -304,64 +304,69 @@ void Simulation::update_direct(int threads) {
         while (t + 1 < threads && contact_cut_[t + 1] <= c) ++t;
         return t;
     };
-    // The one thread that holds all of a ball's pairs in a list (it holds the first and the
-    // last), -1 when there are none, -2 when they are split.
-    auto one_thread = [&](const Incidence& inc, int b, auto unit) {
-        const bool has_j = inc.start_j[b] < inc.start_j[b + 1];
-        const bool has_i = inc.start_i[b] < inc.start_i[b + 1];
-        if (!has_j && !has_i) return -1;
-        const int first = has_j ? inc.as_j[inc.start_j[b]] : inc.start_i[b];
-        const int last = has_i ? inc.start_i[b + 1] - 1 : inc.as_j[inc.start_j[b + 1] - 1];
-        return unit(first) == unit(last) ? unit(first) : -2;
-    };
-    direct_.assign(n, 0);
-    direct_zero_.assign(threads, {});
-    touching_.assign(threads, {});
-    // Per ball: the thread that holds all its pairs, -1 for none (no pairs), -2 for several.
-    std::vector<int> holder(n);
-    for (int b = 0; b < n; ++b) {
-        const int by_bonds = one_thread(bond_inc_, b, [&](int p) {
-            return owner(blocks, p / BondLanes::kWidth);
-        });
-        const int by_contacts =
-            one_thread(contact_inc_, b, contact_owner);
-        // Both lists' pairs with one thread (or one list empty); a ball with no pairs at all
-        // is left to the gather, which gives it zero.
-        int t = -2;
-        if (by_bonds == -1 && by_contacts == -1) t = -1;
-        if (by_bonds >= 0 && (by_contacts == -1 || by_contacts == by_bonds)) t = by_bonds;
-        if (by_bonds == -1 && by_contacts >= 0) t = by_contacts;
-        holder[b] = t;
-        if (t < 0) continue;
-        direct_[b] = 1;
-        direct_zero_[t].push_back(b);
-    }
-    gathered_block_.assign(blocks, 0);
-    for (int b = 0; b < bonds.size(); ++b)
-        if (!direct_[bonds.i[b]] || !direct_[bonds.j[b]]) gathered_block_[b / BondLanes::kWidth] = 1;
-    // The gathered balls' slots, each ball's in finish_balls' order: bonds where it is j, then
-    // where it is i, then the ball contacts the same way.
+    // Each ball's force and torque are summed over its pairs in each list in turn, its bonds
+    // and then its ball contacts: in pair order, or with reversed sums from the last pair to
+    // the first. In pair order a ball's pairs in a list are its j pairs (their i balls are
+    // below it), then its i pairs (one run of pair indices, all with one thread but where a
+    // cut between the bond shares falls inside it); reversed, the same from the other end.
+    // The thread that computes the ball's first pair in that order sums on the fly the
+    // leading pairs it also computes, in its passes (which run in the same order); the rest
+    // go to slots, in the same order, added after every thread has arrived. Every sum is
+    // formed in the same order whatever the thread count and the shares.
+    //
+    // Along a cut, the balls with pairs in two threads' shares lie on the higher share's side
+    // (the j balls of the bonds across it). In pair order their first pairs are those across
+    // the cut, so every later pair (most of them) needs a slot; reversed, their own thread's
+    // pairs come first and only the bonds across the cut, and the contacts after them, do.
+    // The two orders round differently, so they give different histories; each is the same
+    // for any thread count.
     bond_slot_.assign(bonds.size(), {-1, -1});
     contact_slot_.assign(contacts.size(), {-1, -1});
+    has_sum_.assign(n, 0);
+    sum_zero_.assign(threads, {});
+    touching_.assign(threads, {});
     gather_start_.assign(n + 1, 0);
     gather_contact_.clear();
     std::vector<int> writer;  // per slot, the thread that computes its pair
+    // Per ball: the thread that computes all its pairs and sums it, -1 for none (no pairs),
+    // -2 for several.
+    std::vector<int> holder(n);
+    auto bond_thread = [&](int p) { return owner(blocks, p / BondLanes::kWidth); };
     for (int b = 0; b < n; ++b) {
         gather_start_[b] = static_cast<int>(gather_contact_.size());
-        if (direct_[b]) continue;
-        auto add = [&](std::vector<std::array<int, 2>>& slot, const Incidence& inc, int contact) {
+        int lead = -1, hold = -1;
+        bool leading = true;
+        auto list = [&](std::vector<std::array<int, 2>>& slot, const Incidence& inc, bool contact,
+                        auto thread_of) {
             auto one = [&](int p, int side) {
+                const int u = thread_of(p);
+                if (lead < 0) lead = u;
+                leading = leading && u == lead;
+                hold = hold == -1 || hold == u ? u : -2;
+                if (leading) return;
                 slot[p][side] = static_cast<int>(gather_contact_.size());
                 gather_contact_.push_back(contact ? p : -1);
-                writer.push_back(contact ? contact_owner(p) : owner(blocks, p / BondLanes::kWidth));
+                writer.push_back(u);
             };
-            for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) one(inc.as_j[e], 1);
-            for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) one(p, 0);
+            if (params.reversed_sums) {
+                for (int p = inc.start_i[b + 1] - 1; p >= inc.start_i[b]; --p) one(p, 0);
+                for (int e = inc.start_j[b + 1] - 1; e >= inc.start_j[b]; --e) one(inc.as_j[e], 1);
+            } else {
+                for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) one(inc.as_j[e], 1);
+                for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) one(p, 0);
+            }
         };
-        add(bond_slot_, bond_inc_, 0);
-        add(contact_slot_, contact_inc_, 1);
+        list(bond_slot_, bond_inc_, false, bond_thread);
+        list(contact_slot_, contact_inc_, true, contact_owner);
+        holder[b] = hold;
+        if (lead < 0) continue;
+        has_sum_[b] = 1;
+        sum_zero_[lead].push_back(b);
     }
     gather_start_[n] = static_cast<int>(gather_contact_.size());
+    gathered_block_.assign(blocks, 0);
+    for (int b = 0; b < bonds.size(); ++b)
+        if (bond_slot_[b][0] >= 0 || bond_slot_[b][1] >= 0) gathered_block_[b / BondLanes::kWidth] = 1;
     // Where the slots lie: one region per writing thread, each in the gather's order. In the
     // gather's order a ball's slots go from one writer to the other at the cut, and the lines
     // they share were written by both cores at once in the pair phase (false sharing); laid
@@ -437,7 +442,7 @@ void Simulation::bond_pass(int t) {
     const BondState* state = bonds.state.data();
     double* ball_f = balls.f.data();
     double* ball_t = balls.t.data();
-    const LoadSink sink{ball_f, ball_t, direct_.data(), gather_.data()};
+    const LoadSink sink{ball_f, ball_t, gather_.data()};
     const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
     // A block's loads are kept only on a step whose loads the diagnostics read; otherwise they
     // go to scratch that stays in cache: summed directly or copied to a gathered ball's slot,
@@ -449,7 +454,11 @@ void Simulation::bond_pass(int t) {
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
     BondLaneSection mixed{};  // mixed radii: the last pair's section, often the next one's too
     mixed.ri = mixed.rj = -1.0;
-    for (int blk = blk_lo; blk < blk_hi; ++blk) {
+    // Blocks and their lanes in the sums' order (update_direct): from the first pair, or with
+    // reversed sums from the last.
+    const bool reversed = params.reversed_sums;
+    for (int q = 0; q < blk_hi - blk_lo; ++q) {
+        const int blk = reversed ? blk_hi - 1 - q : blk_lo + q;
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
@@ -467,12 +476,12 @@ void Simulation::bond_pass(int t) {
             }
         }
         const bool any_fails = compute_bond_lanes(lanes, constants);
-        // Direct sums, as the gather would form them: ball i gets -f_j and t_i, j gets f_j and
-        // t_j. In a block with no gathered ball (all but a layer at each cut) every ball is
-        // direct.
+        // Direct sums: ball i gets -f_j and t_i, j gets f_j and t_j. In a block with no slot
+        // (all but a few blocks at each cut) every pair is summed directly on both sides.
         const BondLoadBlock& out = *lanes.load;
         if (!gathered_block_[blk]) {
-            for (int k = 0; k < lanes.count; ++k) {
+            for (int r = 0; r < lanes.count; ++r) {
+                const int k = reversed ? lanes.count - 1 - r : r;
                 const int b = b0 + k, i = bi[b], j = bj[b];
                 for (int d = 0; d < 3; ++d) {
                     ball_f[3 * i + d] -= out.f[d][k];
@@ -484,7 +493,8 @@ void Simulation::bond_pass(int t) {
                 }
             }
         } else {
-            for (int k = 0; k < lanes.count; ++k) {
+            for (int r = 0; r < lanes.count; ++r) {
+                const int k = reversed ? lanes.count - 1 - r : r;
                 const int b = b0 + k, i = bi[b], j = bj[b];
                 // -f is f's sign flipped, and x + (-f) is x - f bit for bit (IEEE 754).
                 sink.add(i, bond_slot_[b][0], -out.f[0][k], -out.f[1][k], -out.f[2][k],
@@ -529,7 +539,7 @@ void Simulation::contact_pass(int t) {
     const double* w = balls.w.data();
     double* fs = contacts.fs.data();
     double* fn = contacts.fn.data();
-    const LoadSink sink{balls.f.data(), balls.t.data(), direct_.data(), gather_.data()};
+    const LoadSink sink{balls.f.data(), balls.t.data(), gather_.data()};
     const int c_lo = contact_cut_[t], c_hi = contact_cut_[t + 1];
 
     // First the candidates whose balls touch, with no branch on each: while a grain packs,
@@ -556,8 +566,8 @@ void Simulation::contact_pass(int t) {
         fn[c] = 0.0;
     }
 
-    // Then the touching ones, a block of lanes at a time. The direct sums run in contact
-    // order, as the gather's do.
+    // Then the touching ones, a block of lanes at a time, the blocks and their lanes in the
+    // sums' order (update_direct): from the first contact, or with reversed sums the last.
     ContactLanes lanes;
     lanes.uniform = uniform;
     if (uniform) {
@@ -566,7 +576,10 @@ void Simulation::contact_pass(int t) {
         lanes.kn = s.kn, lanes.ks = s.ks;
     }
     const bool keep = keep_loads_;
-    for (int lo = 0; lo < count; lo += ContactLanes::kWidth) {
+    const bool reversed = params.reversed_sums;
+    const int lane_blocks = (count + ContactLanes::kWidth - 1) / ContactLanes::kWidth;
+    for (int q = 0; q < lane_blocks; ++q) {
+        const int lo = (reversed ? lane_blocks - 1 - q : q) * ContactLanes::kWidth;
         lanes.count = std::min(ContactLanes::kWidth, count - lo);
         const int* index = touching.data() + lo;
         for (int k = 0; k < lanes.count; ++k) {
@@ -576,7 +589,8 @@ void Simulation::contact_pass(int t) {
             lanes.ri[k] = radius[i], lanes.rj[k] = radius[j];
         }
         compute_contact_lanes(lanes, constants);
-        for (int k = 0; k < lanes.count; ++k) {
+        for (int r = 0; r < lanes.count; ++r) {
+            const int k = reversed ? lanes.count - 1 - r : r;
             const int c = index[k], i = ci[c], j = cj[c];
             for (int d = 0; d < 3; ++d) fs[3 * c + d] = lanes.fs[d][k];
             fn[c] = lanes.fn[k];
@@ -628,12 +642,14 @@ void Simulation::finish_balls(int b_lo, int b_hi) {
     const bool gravity = !g.isZero();
     const bool external = balls.f_ext.cols() == balls.size();
     for (int b = b_lo; b < b_hi; ++b) {
-        if (!direct_[b]) {
-            // The slots in pair order (bonds first, then ball contacts), the direct sums'
-            // order. A contact with fn = 0 has a stale slot and no load: apart, or at exactly
-            // zero gap, where the Coulomb limit mu fn = 0 clears the shear force too. Its
-            // components would be +0 or -0, and adding those leaves a sum begun at +0 as it is.
+        // The sum begun by the pair passes' direct sums (where the ball has pairs) and ended
+        // with its slots in the sums' order (bonds, then ball contacts). A contact with fn = 0
+        // has a stale slot and no load: apart, or at exactly zero gap, where the Coulomb limit
+        // mu fn = 0 clears the shear force too. Its components would be +0 or -0, and adding
+        // those leaves a sum begun at +0 as it is.
+        if (gather_start_[b] < gather_start_[b + 1] || !has_sum_[b]) {
             Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+            if (has_sum_[b]) f = balls.f.col(b), t = balls.t.col(b);
             for (int s = gather_start_[b]; s < gather_start_[b + 1]; ++s) {
                 const int c = gather_contact_[s];
                 if (c >= 0 && contacts.fn[c] == 0.0) continue;

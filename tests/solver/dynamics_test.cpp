@@ -101,7 +101,7 @@ TEST(Energy, UndampedBondedClusterConservesEnergy) {
         worst = std::max(worst, std::abs(total_energy_now(sim) - e0) / e0);
     }
     EXPECT_LT(worst, 1e-4);
-    EXPECT_EQ(sim.active_contacts(), 0);  // only bonds acted: the test is of the bond law
+    EXPECT_EQ(sim.active_contacts(), 0);         // only bonds acted: the test is of the bond law
     EXPECT_GT(sim.elastic_energy(), 0.01 * e0);  // and they really were loaded
 }
 
@@ -178,8 +178,8 @@ TEST(TimeStep, EstimateIsSafeButNotArbitrarilySmall) {
     const auto sec = ParallelBond::section(Material{}.bond, kR, 2 * kR);
     const double m = test::kDensity * 4.0 / 3.0 * kPi * kR * kR * kR;
     const double k_tran = lin.kn + sec.kn * sec.area;
-    const double k_rot = (lin.ks + sec.ks * sec.area) * kR * kR +
-                         std::max(sec.kn * sec.inertia, sec.ks * sec.polar);
+    const double k_rot =
+        (lin.ks + sec.ks * sec.area) * kR * kR + std::max(sec.kn * sec.inertia, sec.ks * sec.polar);
     EXPECT_NEAR(est_pair, std::min(std::sqrt(m / k_tran), std::sqrt(0.4 * m * kR * kR / k_rot)),
                 1e-12 * est_pair);
 }
@@ -208,73 +208,84 @@ std::vector<WallDef> closing_plates(const Particles& p, double speed) {
 // A small fracture: a bonded block crushed between two plates until bonds break. Threaded
 // whatever its size (parallel_min_balls = 0), so that with several threads each one has its
 // share of bonds, contacts and balls, and balls at the shares' edges go through the gather.
-Simulation crushed_block() {
+// `reversed`: each ball's loads summed from its last pair (SolverParams::reversed_sums).
+Simulation crushed_block(bool reversed) {
     Particles p = test::fcc_block(4);
     Bonds b = install_bonds(p, 2e-6);
     std::vector<WallDef> plates = closing_plates(p, 0.5);
     Material m;  // Table 1 values
     SolverParams sp;
     sp.parallel_min_balls = 0;
+    sp.reversed_sums = reversed;
     return Simulation(std::move(p), std::move(b), std::move(plates), m, sp);
 }
 
+// Both orders of the sums, each: the first run's hash (the two must differ: the option is in
+// effect and rounds differently).
 TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
-    const int saved = omp_get_max_threads();
-    std::vector<std::uint64_t> hashes;
-    std::vector<std::size_t> breaks;
-    for (int threads : {1, 2, 3, 1, 2, 3}) {  // 3: shares of unequal sizes
-        omp_set_num_threads(threads);
-        Simulation sim = crushed_block();
-        ASSERT_EQ(sim.advance(2000), kStepOk);
-        hashes.push_back(sim.state_hash());
-        breaks.push_back(sim.events.size());
-    }
-    // The thread count changed between steps, as `fragkit study` does when it hands a finished
-    // job's cores to a running one: still the same state.
-    {
-        Simulation sim = crushed_block();
-        for (int chunk = 0; chunk < 8; ++chunk) {
-            omp_set_num_threads(1 + chunk % 3);
-            ASSERT_EQ(sim.advance(250), kStepOk);
+    std::uint64_t first[2] = {0, 0};
+    for (bool reversed : {false, true}) {
+        SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
+        auto crushed_block = [reversed] { return fragkit::crushed_block(reversed); };
+        const int saved = omp_get_max_threads();
+        std::vector<std::uint64_t> hashes;
+        std::vector<std::size_t> breaks;
+        for (int threads : {1, 2, 3, 1, 2, 3}) {  // 3: shares of unequal sizes
+            omp_set_num_threads(threads);
+            Simulation sim = crushed_block();
+            ASSERT_EQ(sim.advance(2000), kStepOk);
+            hashes.push_back(sim.state_hash());
+            breaks.push_back(sim.events.size());
         }
-        hashes.push_back(sim.state_hash());
-        breaks.push_back(sim.events.size());
-    }
-    // Uneven shares, as WorkSplit gives a slower core, and shares that move between chunks of
-    // steps, as its rebalancing does: still the same state.
-    for (const std::vector<double>& split : std::vector<std::vector<double>>{
-             {0.1, 0.9}, {0.8, 0.2}, {0.2, 0.3, 0.5}}) {
-        omp_set_num_threads(static_cast<int>(split.size()));
-        Simulation sim = crushed_block();
-        sim.set_work_split(split);
-        ASSERT_EQ(sim.advance(2000), kStepOk);
-        hashes.push_back(sim.state_hash());
-        breaks.push_back(sim.events.size());
-    }
-    {
-        omp_set_num_threads(2);
-        Simulation sim = crushed_block();
-        for (int chunk = 0; chunk < 8; ++chunk) {
-            const double f = 0.15 + 0.1 * chunk;
-            sim.set_work_split({f, 1.0 - f});
-            ASSERT_EQ(sim.advance(250), kStepOk);
+        // The thread count changed between steps, as `fragkit study` does when it hands a finished
+        // job's cores to a running one: still the same state.
+        {
+            Simulation sim = crushed_block();
+            for (int chunk = 0; chunk < 8; ++chunk) {
+                omp_set_num_threads(1 + chunk % 3);
+                ASSERT_EQ(sim.advance(250), kStepOk);
+            }
+            hashes.push_back(sim.state_hash());
+            breaks.push_back(sim.events.size());
         }
-        hashes.push_back(sim.state_hash());
-        breaks.push_back(sim.events.size());
+        // Uneven shares, as WorkSplit gives a slower core, and shares that move between chunks of
+        // steps, as its rebalancing does: still the same state.
+        for (const std::vector<double>& split :
+             std::vector<std::vector<double>>{{0.1, 0.9}, {0.8, 0.2}, {0.2, 0.3, 0.5}}) {
+            omp_set_num_threads(static_cast<int>(split.size()));
+            Simulation sim = crushed_block();
+            sim.set_work_split(split);
+            ASSERT_EQ(sim.advance(2000), kStepOk);
+            hashes.push_back(sim.state_hash());
+            breaks.push_back(sim.events.size());
+        }
+        {
+            omp_set_num_threads(2);
+            Simulation sim = crushed_block();
+            for (int chunk = 0; chunk < 8; ++chunk) {
+                const double f = 0.15 + 0.1 * chunk;
+                sim.set_work_split({f, 1.0 - f});
+                ASSERT_EQ(sim.advance(250), kStepOk);
+            }
+            hashes.push_back(sim.state_hash());
+            breaks.push_back(sim.events.size());
+        }
+        omp_set_num_threads(saved);
+        EXPECT_GT(breaks[0], 20u);    // it really fractured, and not all at once
+        EXPECT_LT(breaks[0], 1100u);  // of 1176
+        for (std::size_t k = 1; k < hashes.size(); ++k) {
+            EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
+            EXPECT_EQ(breaks[k], breaks[0]);
+        }
+        first[reversed] = hashes[0];
     }
-    omp_set_num_threads(saved);
-    EXPECT_GT(breaks[0], 20u);  // it really fractured, and not all at once
-    EXPECT_LT(breaks[0], 1100u);  // of 1176
-    for (std::size_t k = 1; k < hashes.size(); ++k) {
-        EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
-        EXPECT_EQ(breaks[k], breaks[0]);
-    }
+    EXPECT_NE(first[0], first[1]);
 }
 
 // Loose balls (no bonds) squeezed between two plates and set moving: their contacts keep
 // closing and opening, so balls at the shares' edges are gathered while some of their contacts
 // have just come apart (fn = 0, the load slot stale from the last step they touched).
-Simulation colliding_balls() {
+Simulation colliding_balls(bool reversed) {
     Particles p = test::fcc_block(4, 0.05 * kR);
     for (int b = 0; b < p.size(); ++b)
         p.v.col(b) = 0.5 * Vec3(std::sin(1.3 * b), std::cos(2.1 * b), std::sin(0.7 * b + 1.0));
@@ -282,37 +293,43 @@ Simulation colliding_balls() {
     SolverParams sp;
     sp.parallel_min_balls = 0;
     sp.damping = 0.0;
+    sp.reversed_sums = reversed;
     return Simulation(std::move(p), Bonds{}, std::move(plates), Material{}, sp);
 }
 
 TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
-    const int saved = omp_get_max_threads();
-    std::vector<std::uint64_t> hashes;
-    int opened_total = 0;
-    for (const std::vector<double>& split : std::vector<std::vector<double>>{
-             {1.0}, {0.5, 0.5}, {0.3, 0.7}, {0.2, 0.3, 0.5}}) {
-        omp_set_num_threads(static_cast<int>(split.size()));
-        Simulation sim = colliding_balls();
-        if (split.size() > 1) sim.set_work_split(split);
-        // Count the contacts that were touching one step and apart the next (between
-        // rebuilds, when a contact keeps its index), so the test is known to exercise them.
-        int opened = 0;
-        std::vector<double> last_fn;
-        int last_rebuilds = -1;
-        for (int s = 0; s < 1500; ++s) {
-            ASSERT_EQ(sim.advance(1), kStepOk);
-            if (sim.neighbour_rebuilds() == last_rebuilds)
-                for (int c = 0; c < sim.contacts.size(); ++c)
-                    opened += last_fn[c] > 0.0 && sim.contacts.fn[c] == 0.0;
-            last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
-            last_rebuilds = sim.neighbour_rebuilds();
+    for (bool reversed : {false, true}) {
+        SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
+        auto colliding_balls = [reversed] { return fragkit::colliding_balls(reversed); };
+        const int saved = omp_get_max_threads();
+        std::vector<std::uint64_t> hashes;
+        int opened_total = 0;
+        for (const std::vector<double>& split :
+             std::vector<std::vector<double>>{{1.0}, {0.5, 0.5}, {0.3, 0.7}, {0.2, 0.3, 0.5}}) {
+            omp_set_num_threads(static_cast<int>(split.size()));
+            Simulation sim = colliding_balls();
+            if (split.size() > 1) sim.set_work_split(split);
+            // Count the contacts that were touching one step and apart the next (between
+            // rebuilds, when a contact keeps its index), so the test is known to exercise them.
+            int opened = 0;
+            std::vector<double> last_fn;
+            int last_rebuilds = -1;
+            for (int s = 0; s < 1500; ++s) {
+                ASSERT_EQ(sim.advance(1), kStepOk);
+                if (sim.neighbour_rebuilds() == last_rebuilds)
+                    for (int c = 0; c < sim.contacts.size(); ++c)
+                        opened += last_fn[c] > 0.0 && sim.contacts.fn[c] == 0.0;
+                last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
+                last_rebuilds = sim.neighbour_rebuilds();
+            }
+            if (split.size() == 1) opened_total = opened;
+            hashes.push_back(sim.state_hash());
         }
-        if (split.size() == 1) opened_total = opened;
-        hashes.push_back(sim.state_hash());
+        omp_set_num_threads(saved);
+        EXPECT_GT(opened_total, 100);  // contacts really came apart, many times
+        for (std::size_t k = 1; k < hashes.size(); ++k)
+            EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
     }
-    omp_set_num_threads(saved);
-    EXPECT_GT(opened_total, 100);  // contacts really came apart, many times
-    for (std::size_t k = 1; k < hashes.size(); ++k) EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
 }
 
 }  // namespace
