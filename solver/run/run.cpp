@@ -196,6 +196,7 @@ SolverParams solver_params(const CaseSpec& c) {
     sp.damping = c.damping;
     sp.safety_factor = c.run.safety_factor;
     sp.dt = c.run.dt;
+    sp.reversed_sums = c.run.reversed_sums;
     return sp;
 }
 

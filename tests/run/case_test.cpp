@@ -1,6 +1,7 @@
 // Case files: every error class stops with FILE:LINE:COLUMN, the key and what was expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -41,6 +42,18 @@ TEST(CaseFile, SmallCaseParsesWithDefaults) {
     ASSERT_EQ(c.walls.size(), 2u);
     EXPECT_EQ(c.top_wall(), 0);
     EXPECT_EQ(c.walls[1].kind, ContactKind::Plate);
+}
+
+TEST(CaseFile, SumOrderIsPairOrReversed) {
+    EXPECT_FALSE(parse_case(test::small_case_text(), "case.toml").run.reversed_sums);
+    EXPECT_TRUE(parse_case(test::small_case_text() + "sum_order = \"reversed\"\n", "case.toml")
+                    .run.reversed_sums);
+    const std::string base = test::small_case_text();
+    const std::string e = error_of(base + "sum_order = \"backwards\"\n");
+    const auto line = std::count(base.begin(), base.end(), '\n') + 1;  // the appended line
+    EXPECT_NE(e.find("case.toml:" + std::to_string(line) + ":"), std::string::npos) << e;
+    EXPECT_NE(e.find("run.sum_order"), std::string::npos) << e;
+    EXPECT_NE(e.find("pair"), std::string::npos) << e;  // what it may be
 }
 
 TEST(CaseFile, SyntaxErrorNamesLineAndColumn) {

@@ -93,6 +93,33 @@ TEST(Run, HalvingTheWallSpeedChangesThePeakByUnderFivePercent) {
     EXPECT_LT(slow.mean_unbalanced_loading, fast.mean_unbalanced_loading * 1.5);
 }
 
+TEST(Run, ReversedSumsKeepTheGrainAndThePhysicsAndChangeOnlyTheRounding) {
+    // [run] sum_order = "reversed" (SolverParams::reversed_sums): the packing keeps pair order,
+    // so both runs load the same grain; the run itself rounds differently, so its history is
+    // not bitwise the pair-order one, but it is the same physics: the peak agrees within the 5%
+    // the quasi-static control above allows for the same grain (which bond fails first, and
+    // so the peak of a brittle grain, moves with the rounding).
+    auto run = [](const std::string& extra, const std::string& name) {
+        const CaseSpec c = parse_case(test::small_case_text(0.01) + extra, name + ".toml");
+        EXPECT_EQ(c.run.reversed_sums, !extra.empty());
+        RunOptions opt;
+        opt.history_path = temp_path(name + ".h5");
+        return run_case(c, opt);
+    };
+    const RunSummary pair = run("", "order_pair");
+    const RunSummary reversed = run("sum_order = \"reversed\"\n", "order_reversed");
+    RecordProperty("peak_pair_N", std::to_string(pair.peak_load));
+    RecordProperty("peak_reversed_N", std::to_string(reversed.peak_load));
+    EXPECT_EQ(reversed.packing.porosity, pair.packing.porosity);
+    EXPECT_EQ(reversed.packing.cycles, pair.packing.cycles);
+    EXPECT_EQ(reversed.bonds, pair.bonds);
+    const History a = read_history(temp_path("order_pair.h5"));
+    const History b = read_history(temp_path("order_reversed.h5"));
+    EXPECT_NE(a.snapshot("end")->x, b.snapshot("end")->x);
+    EXPECT_NEAR(reversed.peak_load, pair.peak_load, 0.05 * pair.peak_load);
+    EXPECT_EQ(reversed.stop_reason, "load_drop");
+}
+
 TEST(Run, SameCaseSameHistory) {
     run_small(0.05, "repeat_a");
     run_small(0.05, "repeat_b");
