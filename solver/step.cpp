@@ -1,8 +1,9 @@
 // One time step as a sequence of named stages over the arrays (style.md, principle 6).
 //
 // Determinism: every pair kernel writes only its own pair's state and load, and each ball's
-// force and torque are summed from zero over its pairs in pair-index order, either on the fly
-// by the one thread that holds all its pairs or afterwards from its gather slots (advance). No
+// force and torque are summed from zero over its pairs in one fixed order (pair order, or
+// reversed: SolverParams::reversed_sums), its leading pairs on the fly by the thread that
+// computes them and the rest afterwards from its gather slots (update_direct). No
 // floating-point sum depends on how the work is split, so the same case gives bitwise the same
 // state for any number of threads. Bond failures found in parallel are sorted by bond index
 // before they are emitted.
@@ -55,10 +56,10 @@ void for_each_run(int n, In in, Add add) {
     }
 }
 
-// Where the pair passes put a pair's load on one of its balls: added to the ball's sum (its
-// bond sum or its contact sum) when the pair is in the part of the ball's sum that the
-// computing thread forms on the fly (slot -1), else written to the ball's gather slot for
-// that pair (added to the sum after every thread has arrived, in the same order).
+// Where the pair passes put a pair's load on one of its balls: added to the ball's sum when
+// the pair is in the leading part of the sum that the computing thread forms on the fly (slot
+// -1), else written to the ball's gather slot for that pair (added to the sum after every
+// thread has arrived, in the same order).
 struct LoadSink {
     double* ball_f;
     double* ball_t;
@@ -95,12 +96,13 @@ struct LoadSink {
 //   end_step     (thread 0) the walls' totals, the step's checks, the break events
 //
 // A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on
-// the fly by that thread, in pair order from zero: bitwise the gather's sum, without reading
-// the loads back. Such balls (and balls with no pairs) are the thread's own, moved in its pair
-// phase: no other thread reads them then, since none of their pairs is in another thread's
-// shares. The shared balls, whose pairs are in two threads' shares (one layer of balls at
-// each cut between shares; with one thread there are none), are gathered from their slots in
-// pair order by whichever thread takes their chunk. They need only the pair loads, so a
+// the fly by that thread, in the sums' order from zero, without reading the loads back. Such
+// balls (and balls with no pairs) are the thread's own, moved in its pair phase: no other
+// thread reads them then, since none of their pairs is in another thread's shares. The shared
+// balls, whose pairs are in two threads' shares (one layer of balls at each cut between
+// shares; with one thread there are none), have the leading part of their sum formed on the
+// fly by one thread and the rest added from their slots, in the same order, by whichever
+// thread takes their chunk. They need only the pair loads, so a
 // thread may start on them once every thread has arrived, while a late one still moves its
 // own balls (which neither read nor write a shared ball). Every sum is formed in the same
 // order whatever the thread count and the shares, so the state is bitwise the same for any
@@ -315,7 +317,7 @@ void Simulation::update_direct(int threads) {
     // formed in the same order whatever the thread count and the shares.
     //
     // Along a cut, the balls with pairs in two threads' shares lie on the higher share's side
-    // (the j balls of the bonds across it). In pair order their first pairs are those across
+    // (the j balls of the bonds across it; and the one ball whose i pairs the cut splits). In pair order their first pairs are those across
     // the cut, so every later pair (most of them) needs a slot; reversed, their own thread's
     // pairs come first and only the bonds across the cut, and the contacts after them, do.
     // The two orders round differently, so they give different histories; each is the same
