@@ -115,11 +115,11 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         bench::pin_to_cpu(cpu0);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
     };
-    // The two one-thread copies at once, one on each core, with nothing shared: what the two
-    // cores give together on this job when no step waits for the other core (their shared
-    // caches, memory and the host still count). Each advances in short bursts until the first
-    // to reach `steps` stops both, so both run loaded for the whole window; each time a step
-    // is its own window's length over its steps.
+    // Two one-thread simulations at once (the two copies, or the two halves), one on each
+    // core, with nothing shared: what the two cores give together on this job when no step
+    // waits for the other core (their shared caches, memory and the host still count). Each
+    // advances in short bursts until the first to reach `steps` stops both, so both run loaded
+    // for the whole window; each time a step is its own window's length over its steps.
     auto run_apart = [&](Simulation& sim0, Simulation& sim1, long steps) {
         std::atomic<int> ready{0};
         std::atomic<bool> stop{false};

@@ -310,9 +310,8 @@ private:
     /// ball's own side of the load (-f_j for its i pairs), written by whichever thread
     /// computes the pair. In the order finish_balls adds them, ball b's are slots
     /// gather_start_[b] .. gather_start_[b + 1] (none for most balls), and slot k lies at
-    /// gather_[gather_pos_[k]]. The slots, rather
-    /// than the pair blocks' lane arrays: the gather would read those line by line, several
-    /// lines a pair, written by the other core.
+    /// gather_[gather_pos_[k]]. The slots, rather than the pair blocks' lane arrays: the
+    /// gather would read those line by line, several lines a pair, written by the other core.
     std::vector<GatherSlot> gather_;
     std::vector<int> gather_start_;
     /// Where slot k lies: the slots are laid out by the thread that writes them (the one that

@@ -102,9 +102,9 @@ struct LoadSink {
 // balls, whose pairs are in two threads' shares (one layer of balls at each cut between
 // shares; with one thread there are none), have the leading part of their sum formed on the
 // fly by one thread and the rest added from their slots, in the same order, by whichever
-// thread takes their chunk. They need only the pair loads, so a
-// thread may start on them once every thread has arrived, while a late one still moves its
-// own balls (which neither read nor write a shared ball). Every sum is formed in the same
+// thread takes their chunk. They need only the pair loads, so a thread may start on them once
+// every thread has arrived, while a late one still moves its own balls (which neither read nor
+// write a shared ball). Every sum is formed in the same
 // order whatever the thread count and the shares, so the state is bitwise the same for any
 // number of threads, and the shares are free to follow the threads' measured speeds
 // (work_split.h).
@@ -317,9 +317,10 @@ void Simulation::update_direct(int threads) {
     // formed in the same order whatever the thread count and the shares.
     //
     // Along a cut, the balls with pairs in two threads' shares lie on the higher share's side
-    // (the j balls of the bonds across it; and the one ball whose i pairs the cut splits). In pair order their first pairs are those across
-    // the cut, so every later pair (most of them) needs a slot; reversed, their own thread's
-    // pairs come first and only the bonds across the cut, and the contacts after them, do.
+    // (the j balls of the bonds across it, and the one ball whose i pairs the cut splits). In
+    // pair order their first pairs are those across the cut, so every later pair (most of
+    // them) needs a slot; reversed, their own thread's pairs come first and only the bonds
+    // across the cut, and the contacts after them, do.
     // The two orders round differently, so they give different histories; each is the same
     // for any thread count.
     bond_slot_.assign(bonds.size(), {-1, -1});
@@ -368,7 +369,8 @@ void Simulation::update_direct(int threads) {
     gather_start_[n] = static_cast<int>(gather_contact_.size());
     gathered_block_.assign(blocks, 0);
     for (int b = 0; b < bonds.size(); ++b)
-        if (bond_slot_[b][0] >= 0 || bond_slot_[b][1] >= 0) gathered_block_[b / BondLanes::kWidth] = 1;
+        if (bond_slot_[b][0] >= 0 || bond_slot_[b][1] >= 0)
+            gathered_block_[b / BondLanes::kWidth] = 1;
     // Where the slots lie: one region per writing thread, each in the gather's order. In the
     // gather's order a ball's slots go from one writer to the other at the cut, and the lines
     // they share were written by both cores at once in the pair phase (false sharing); laid

@@ -102,7 +102,8 @@ TEST(BallMotion, RunsOfAnyLengthGiveOneCallsBits) {
     BallMotionResult r{};
     int runs = 0;
     for (int lo = kLo, len = 1; lo < kHi; lo += len, len = len % 45 + 1, ++runs) {
-        const BallMotionResult part = advance_balls(gm, lo, std::min(kHi, lo + len), 1e-6, 0.7, true);
+        const BallMotionResult part =
+            advance_balls(gm, lo, std::min(kHi, lo + len), 1e-6, 0.7, true);
         r.max_excess = std::max(r.max_excess, part.max_excess);
         r.ke_max = std::max(r.ke_max, part.ke_max);
         r.finite = r.finite && part.finite;
