@@ -3,10 +3,11 @@
 // repeats of ball-steps and bond-steps per second at each thread count, and the stage split.
 //
 //   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
-//                      [--reversed-sums]
+//                      [--pair-sums]
 //
-// --reversed-sums runs every copy with SolverParams::reversed_sums (each ball's loads summed
-// from its last pair: fewer loads cross between the threads; another state hash).
+// --pair-sums runs every copy with SolverParams::reversed_sums off (each ball's loads summed
+// in pair order, the default before session 11: more loads cross between the threads;
+// another state hash).
 // --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
 // each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on
 // its own warm copy of the specimen: on a machine whose cores run at different speeds, it
@@ -41,7 +42,7 @@ using namespace fragkit;
 namespace {
 
 constexpr double kR = 1.5e-3;
-bool g_reversed_sums = false;  // --reversed-sums: SolverParams::reversed_sums in every copy
+bool g_reversed_sums = true;  // --pair-sums: SolverParams::reversed_sums off in every copy
 
 // FCC lattice of 3 mm balls (bonded neighbours 1 um apart) inside a cylinder of diameter D and
 // height H, axis z.
@@ -231,13 +232,13 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--height") && a + 1 < argc) height = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--packing") && a + 1 < argc) packing = argv[++a];
         else if (!std::strcmp(argv[a], "--fcc")) fcc = true;
-        else if (!std::strcmp(argv[a], "--reversed-sums")) g_reversed_sums = true;
+        else if (!std::strcmp(argv[a], "--pair-sums")) g_reversed_sums = false;
         else if (!std::strcmp(argv[a], "--per-core") && a + 1 < argc)
             per_core_rounds = std::stoi(argv[++a]);
         else {
             std::fprintf(stderr,
                          "usage: %s [--steps N] [--repeats K] [--packing FILE | --fcc "
-                         "[--height H_m]] [--per-core ROUNDS] [--reversed-sums]\n",
+                         "[--height H_m]] [--per-core ROUNDS] [--pair-sums]\n",
                          argv[0]);
             return 2;
         }

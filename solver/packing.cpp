@@ -141,6 +141,10 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     m.wall_contact = m.contact;
     SolverParams sp;
     sp.detect_instability = false;
+    // Genesis sums in pair order whatever the run's sum_order, so that both orders load the
+    // same grain (and the grain of every case is the one it had before reversed sums, the
+    // default since session 11, existed).
+    sp.reversed_sums = false;
     sp.damping = 0.7;
     Simulation sim(Particles::make(centres, radii, params.density), Bonds{}, vessel(params), m, sp);
 

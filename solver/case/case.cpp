@@ -363,7 +363,7 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.safety_factor = k.number("safety_factor", r.safety_factor, 0, 4, true);
         r.sample_every = k.integer("sample_every", r.sample_every, 1, 1000000);
         r.settle_steps = k.integer("settle_steps", r.settle_steps, 0, 100000000);
-        r.reversed_sums = k.text("sum_order", "pair", {"pair", "reversed"}) == "reversed";
+        r.reversed_sums = k.text("sum_order", "reversed", {"reversed", "pair"}) == "reversed";
         k.finish();
     }
     if (const toml::table* t = top.table("output")) {

@@ -34,9 +34,10 @@ struct RunControl {
     double safety_factor = 0.8;       ///< [-]
     long sample_every = 200;          ///< time-series sample interval [steps]
     long settle_steps = 2000;         ///< settling after the vessel is removed [steps]
-    /// Sum each ball's loads from its last pair (SolverParams::reversed_sums) in bonding,
-    /// settling and loading; packing keeps pair order, so the grain is the same either way.
-    bool reversed_sums = false;
+    /// Sum each ball's loads from its last pair (SolverParams::reversed_sums; `sum_order =
+    /// "pair"` turns it off) in bonding, settling and loading. Packing always sums in pair
+    /// order, so the grain is the same either way.
+    bool reversed_sums = true;
 };
 
 struct OutputControl {

@@ -45,9 +45,11 @@ TEST(CaseFile, SmallCaseParsesWithDefaults) {
 }
 
 TEST(CaseFile, SumOrderIsPairOrReversed) {
-    EXPECT_FALSE(parse_case(test::small_case_text(), "case.toml").run.reversed_sums);
+    EXPECT_TRUE(parse_case(test::small_case_text(), "case.toml").run.reversed_sums);  // default
     EXPECT_TRUE(parse_case(test::small_case_text() + "sum_order = \"reversed\"\n", "case.toml")
                     .run.reversed_sums);
+    EXPECT_FALSE(parse_case(test::small_case_text() + "sum_order = \"pair\"\n", "case.toml")
+                     .run.reversed_sums);
     const std::string base = test::small_case_text();
     const std::string e = error_of(base + "sum_order = \"backwards\"\n");
     const auto line = std::count(base.begin(), base.end(), '\n') + 1;  // the appended line

@@ -94,19 +94,20 @@ TEST(Run, HalvingTheWallSpeedChangesThePeakByUnderFivePercent) {
 }
 
 TEST(Run, ReversedSumsKeepTheGrainAndThePhysicsAndChangeOnlyTheRounding) {
-    // [run] sum_order = "reversed" (SolverParams::reversed_sums): the packing keeps pair order,
-    // so both runs load the same grain; the run itself rounds differently, so its history is
-    // not bitwise the pair-order one, but it is the same physics: the peak agrees within the 5%
-    // the quasi-static control above allows for the same grain (which bond fails first, and
-    // so the peak of a brittle grain, moves with the rounding).
+    // [run] sum_order = "reversed" (SolverParams::reversed_sums, the default) against "pair":
+    // the packing sums in pair order either way, so both runs load the same grain; the runs
+    // themselves round differently, so their histories are not bitwise the same, but it is the
+    // same physics: the peaks agree within the 5% the quasi-static control above allows for
+    // the same grain (which bond fails first, and so the peak of a brittle grain, moves with
+    // the rounding).
     auto run = [](const std::string& extra, const std::string& name) {
         const CaseSpec c = parse_case(test::small_case_text(0.01) + extra, name + ".toml");
-        EXPECT_EQ(c.run.reversed_sums, !extra.empty());
+        EXPECT_EQ(c.run.reversed_sums, extra.find("reversed") != std::string::npos);
         RunOptions opt;
         opt.history_path = temp_path(name + ".h5");
         return run_case(c, opt);
     };
-    const RunSummary pair = run("", "order_pair");
+    const RunSummary pair = run("sum_order = \"pair\"\n", "order_pair");
     const RunSummary reversed = run("sum_order = \"reversed\"\n", "order_reversed");
     RecordProperty("peak_pair_N", std::to_string(pair.peak_load));
     RecordProperty("peak_reversed_N", std::to_string(reversed.peak_load));
