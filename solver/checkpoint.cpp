@@ -55,7 +55,9 @@ StateReader::StateReader(const std::string& path) : path_(path) {
     std::memcpy(&size, all.data() + kMagicSize + sizeof version, sizeof size);
     if (version != kCheckpointVersion)
         throw CheckpointError(path + ": checkpoint format " + std::to_string(version) +
-                              "; this fragkit reads format " + std::to_string(kCheckpointVersion));
+                              "; this fragkit reads format " + std::to_string(kCheckpointVersion) +
+                              " (written by another fragkit version: run the case again from "
+                              "the start)");
     if (all.size() != head + size + sizeof(std::uint64_t))
         throw CheckpointError(path + ": truncated checkpoint");
     std::uint64_t hash;

@@ -19,7 +19,10 @@
 
 namespace fragkit {
 
-inline constexpr int kCheckpointVersion = 2;  // 2: per-ball rebuild move limits
+// 2: per-ball rebuild move limits. 3: reversed sums the default (session 11): a format-2
+// checkpoint of a case without [run] sum_order ran in pair order and would resume in the
+// other, so its history would no longer be the uninterrupted run's.
+inline constexpr int kCheckpointVersion = 3;
 
 class CheckpointError : public std::runtime_error {
 public:

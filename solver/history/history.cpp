@@ -148,6 +148,7 @@ void write_file(const History& h, const std::string& path) {
     w.attr_int(file, "top_wall", h.top_wall);
     w.attr_str(file, "case_text", h.case_text);
     w.attr_str(file, "source", h.source);
+    if (!h.sum_order.empty()) w.attr_str(file, "sum_order", h.sum_order);
     {
         Handle g(w.group(file, "material"), H5Gclose);
         write_material(w, g, h);
@@ -458,6 +459,7 @@ History read_history(const std::string& path) {
     h.case_text = r.attr_str(file, "case_text");
     // Added within format 1; files written before it are all fragkit runs.
     if (r.has_attr(file, "source")) h.source = r.attr_str(file, "source");
+    if (r.has_attr(file, "sum_order")) h.sum_order = r.attr_str(file, "sum_order");
     h.seed = static_cast<std::uint64_t>(r.attr_int(file, "seed"));
     h.top_wall = static_cast<int>(r.attr_int(file, "top_wall"));
     {

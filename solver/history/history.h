@@ -21,7 +21,7 @@ namespace fragkit {
 
 /// 2: checksummed HDF5 metadata (superblock 2+) and an FNV-1a checksum on every dataset.
 inline constexpr int kHistoryFormatVersion = 2;
-inline constexpr const char* kFragkitVersion = "0.2.0";
+inline constexpr const char* kFragkitVersion = "0.3.0";  // 0.3: reversed sums the default
 
 /// A history that cannot be read: names the file and what is wrong.
 class HistoryError : public std::runtime_error {
@@ -84,6 +84,10 @@ struct History {
     /// What made it: "fragkit run", or "yade import" / "lammps import" (docs/interop.md),
     /// which carry no walls and no time series.
     std::string source = "fragkit run";
+    /// The order each ball's loads were summed in ([run] sum_order: "reversed" or "pair"), so a
+    /// result can be traced to its rounding; empty for imports and for files written before
+    /// session 11 (which summed in pair order).
+    std::string sum_order;
     std::uint64_t seed = 0;
     int top_wall = 0;
     Material material;

@@ -284,6 +284,7 @@ RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
     History h;
     h.case_name = c.name;
     h.case_text = c.text;
+    h.sum_order = c.run.reversed_sums ? "reversed" : "pair";
     h.seed = c.packing.seed;
     h.top_wall = c.top_wall();
     h.material = sim.material;

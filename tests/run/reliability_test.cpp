@@ -154,6 +154,24 @@ TEST(Resume, AChangedCaseOrADamagedCheckpointIsRefused) {
     } catch (const CheckpointError& e) {
         EXPECT_NE(std::string(e.what()).find("corrupted checkpoint"), std::string::npos) << e.what();
     }
+    // Another format version (the int32 after the magic "FRAGKIT-CHECKPOINT"): refused by
+    // number, before its payload is read.
+    auto set_version = [&](std::int32_t version) {
+        std::fstream f(o.checkpoint_path, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(std::string("FRAGKIT-CHECKPOINT").size());
+        f.write(reinterpret_cast<const char*>(&version), sizeof version);
+    };
+    set_version(2);
+    try {
+        run_case(c, r);
+        ADD_FAILURE() << "expected an error";
+    } catch (const CheckpointError& e) {
+        EXPECT_NE(std::string(e.what()).find("checkpoint format 2; this fragkit reads format"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("from the start"), std::string::npos) << e.what();
+    }
+    set_version(kCheckpointVersion);
     // Truncated.
     fs::resize_file(o.checkpoint_path, 100);
     try {

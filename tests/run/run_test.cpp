@@ -116,6 +116,8 @@ TEST(Run, ReversedSumsKeepTheGrainAndThePhysicsAndChangeOnlyTheRounding) {
     EXPECT_EQ(reversed.bonds, pair.bonds);
     const History a = read_history(temp_path("order_pair.h5"));
     const History b = read_history(temp_path("order_reversed.h5"));
+    EXPECT_EQ(a.sum_order, "pair");  // each history names the order that made it
+    EXPECT_EQ(b.sum_order, "reversed");
     EXPECT_NE(a.snapshot("end")->x, b.snapshot("end")->x);
     EXPECT_NEAR(reversed.peak_load, pair.peak_load, 0.05 * pair.peak_load);
     EXPECT_EQ(reversed.stop_reason, "load_drop");
