@@ -85,8 +85,8 @@ struct History {
     /// which carry no walls and no time series.
     std::string source = "fragkit run";
     /// The order each ball's loads were summed in ([run] sum_order: "reversed" or "pair"), so a
-    /// result can be traced to its rounding; empty for imports and for files written before
-    /// session 11 (which summed in pair order).
+    /// result can be traced to its rounding; empty for imports and for files written by
+    /// fragkit 0.2 and earlier (which summed in pair order).
     std::string sum_order;
     std::uint64_t seed = 0;
     int top_wall = 0;
