@@ -62,6 +62,7 @@ nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
                         {"neighbour_rebuilds", s.neighbour_rebuilds},
                         {"wall_seconds", s.wall_seconds},
                         {"stop_reason", s.stop_reason},
+                        {"sum_order", s.sum_order},
                         {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},
                         {"max_unbalanced_ratio_loading", s.max_unbalanced_loading},
                         {"walls", walls},

@@ -38,6 +38,8 @@ struct RunControl {
     /// "pair"` turns it off) in bonding, settling and loading. Packing always sums in pair
     /// order, so the grain is the same either way.
     bool reversed_sums = true;
+    /// The `sum_order` value these controls stand for: "reversed" or "pair".
+    const char* sum_order() const { return reversed_sums ? "reversed" : "pair"; }
 };
 
 struct OutputControl {

@@ -284,7 +284,7 @@ RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
     History h;
     h.case_name = c.name;
     h.case_text = c.text;
-    h.sum_order = c.run.reversed_sums ? "reversed" : "pair";
+    h.sum_order = c.run.sum_order();
     h.seed = c.packing.seed;
     h.top_wall = c.top_wall();
     h.material = sim.material;
@@ -356,6 +356,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     };
     RunSummary sum;
     sum.case_name = c.name;
+    sum.sum_order = c.run.sum_order();
     const long every = opt.checkpoint_path.empty() ? 0 : c.output.checkpoint_every;
     RunStart st = opt.resume ? resume_from_checkpoint(c, opt, stage) : start_fresh(c, opt, every, stage);
     std::unique_ptr<Simulation>& simp = st.sim;

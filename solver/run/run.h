@@ -47,6 +47,7 @@ struct WallSummary {
 
 struct RunSummary {
     std::string case_name, stop_reason;  ///< stop: load_drop | max_travel | interrupted | error
+    std::string sum_order;               ///< [run] sum_order: reversed | pair
     double peak_load = 0, travel_at_peak = 0;
     int broken_tensile = 0, broken_shear = 0, balls = 0, bonds = 0;
     long steps = 0;
