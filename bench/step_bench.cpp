@@ -42,7 +42,7 @@ using namespace fragkit;
 namespace {
 
 constexpr double kR = 1.5e-3;
-bool g_reversed_sums = true;  // --pair-sums: SolverParams::reversed_sums off in every copy
+bool g_pair_sums = false;  // --pair-sums: SolverParams::reversed_sums off in every copy
 
 // FCC lattice of 3 mm balls (bonded neighbours 1 um apart) inside a cylinder of diameter D and
 // height H, axis z.
@@ -78,7 +78,7 @@ Simulation make_specimen(const Particles& balls, bool instability_check = true) 
     hi.velocity = Vec3(0, -0.01, 0);
     SolverParams sp;
     sp.detect_instability = instability_check;
-    sp.reversed_sums = g_reversed_sums;
+    if (g_pair_sums) sp.reversed_sums = false;  // else the solver's default
     return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--height") && a + 1 < argc) height = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--packing") && a + 1 < argc) packing = argv[++a];
         else if (!std::strcmp(argv[a], "--fcc")) fcc = true;
-        else if (!std::strcmp(argv[a], "--pair-sums")) g_reversed_sums = false;
+        else if (!std::strcmp(argv[a], "--pair-sums")) g_pair_sums = true;
         else if (!std::strcmp(argv[a], "--per-core") && a + 1 < argc)
             per_core_rounds = std::stoi(argv[++a]);
         else {
