@@ -50,7 +50,7 @@ template <bool kUniform>
         fsz = !touching ? 0.0 : slides ? fsz * slip : fsz;
         const double fn = touching ? fn_touch : 0.0;
 
-        // contact_pass: f_j = fn n + fs, t_i = -arm_i n x f_j, t_j = -arm_j n x f_j.
+        // contact_loads: f_j = fn n + fs, t_i = -arm_i n x f_j, t_j = -arm_j n x f_j.
         const double fx = fn * nx + fsx, fy = fn * ny + fsy, fz = fn * nz + fsz;
         const double nfx = ny * fz - nz * fy, nfy = nz * fx - nx * fz, nfz = nx * fy - ny * fx;
         l.fs[0][k] = fsx, l.fs[1][k] = fsy, l.fs[2][k] = fsz;

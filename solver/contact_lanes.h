@@ -9,7 +9,7 @@
 //
 // The arithmetic is the same, operation for operation, as what it mirrors (ball_pair_geometry in
 // pair_geometry.h, LinearContact::stiffness and ::compute, the torques of
-// Simulation::contact_pass): each sum and product in the same order, no fused multiply-add,
+// Simulation::contact_loads): each sum and product in the same order, no fused multiply-add,
 // branches turned into selects. tests/solver/contact_lanes_test.cpp holds the two to each
 // other bit for bit.
 #pragma once

@@ -596,7 +596,7 @@ Eigen::Matrix3d Simulation::average_stress(const Vec3& centre, double radius) co
         if (in_i) s -= (xc - balls.x.col(i)) * f_j.transpose();
     };
     for (int b = 0; b < bonds.size(); ++b) add_pair(bonds.i[b], bonds.j[b], bond_force_on_j(b));
-    for (int c = 0; c < contacts.size(); ++c)  // fn = 0: no load, and a stale slot (contact_pass)
+    for (int c = 0; c < contacts.size(); ++c)  // fn = 0: no load, and a stale slot (contact_scan)
         if (contacts.fn[c] != 0.0) add_pair(contacts.i[c], contacts.j[c], contact_load_[c].f_j);
     for (int c = 0; c < wall_contacts.size(); ++c) {
         const int b = wall_contacts.ball[c];

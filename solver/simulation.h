@@ -212,8 +212,13 @@ private:
     BallMotion motion_{};     ///< the balls' arrays as the integration takes them, this step
     bool uniform_ = true;     ///< every ball has the same radius (checked once a call)
     std::vector<BondBreakEvent> broken_;  ///< bonds broken this step, in the order found
-    void bond_pass(int t);     // thread t's share of the bonds (step.cpp)
-    void contact_pass(int t);  // thread t's share of the ball contacts
+    void bond_pass(int t);  // thread t's share of the bonds (step.cpp)
+    /// Thread t's share of the ball contacts in two parts: which touch (returns how many;
+    /// they are listed in touching_[t]), then their laws and loads.
+    int contact_scan(int t);
+    void contact_loads(int t, int touching);
+    /// Thread t asks for the lines of the cut that its bond pass reads and writes (cut_reads_).
+    void prefetch_cut(int t) const;
     /// Wall contact c: its force, shear history and load on its ball.
     void wall_contact(int c);
     /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
@@ -323,6 +328,19 @@ private:
     /// Per bond and per ball contact: where the slots of its ball i and ball j lie in gather_,
     /// -1 where the pair pass adds the load to the ball's sum directly.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
+    /// Per thread, what its gathered bond blocks use that another thread had last: the shared
+    /// balls they read (their state was moved by whichever thread took their chunk) and the
+    /// thread's own region of gather_ (read by that thread), asked for at its bond pass's
+    /// position `at` (step.cpp, prefetch_cut); at = -1: the thread has no gathered block.
+    struct CutReads {
+        std::vector<int> balls;
+        int slot_lo = 0, slot_hi = 0;
+        int at = -1;
+    };
+    std::vector<CutReads> cut_reads_;
+    /// How many bond blocks ahead of the first gathered one prefetch_cut asks (a block takes
+    /// about 0.6-1 us on the bench's machine, so this is several microseconds' warning).
+    static constexpr int kCutPrefetchLead = 8;
     bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
     int direct_threads_ = 0;  ///< the thread count the sums' tables are for; 0 = stale
     StageTimes times_;

@@ -85,7 +85,8 @@ struct LoadSink {
 //
 //   begin_step   (thread 0) the neighbour check and rebuild, the time-step check, the split
 //   -- barrier --
-//   pair_phase   (each thread) its share of the bonds, then of the ball contacts, writing
+//   pair_phase   (each thread) which of its ball contacts touch; its share of the bonds,
+//                then of the touching contacts, writing
 //                each pair's load to a ball summed on the fly or to a gathered ball's slot;
 //                it arrives (its slots are written); then its own balls: wall contacts,
 //                resultant, integration
@@ -188,9 +189,15 @@ void Simulation::pair_phase(int t) {
         balls.f.col(b).setZero();
         balls.t.col(b).setZero();
     }
+    // The ball contacts' scan reads no pair's load and writes none, so it may come first: it
+    // is work for the core while the lines of the cut that a bond pass needs at its start
+    // come in (prefetch_cut).
+    if (cut_reads_[t].at == 0) prefetch_cut(t);
+    const int touching = contact_scan(t);
+    lap(t, 2);
     bond_pass(t);
     lap(t, 1);
-    contact_pass(t);
+    contact_loads(t, touching);
     queue_.arrive();
     lap(t, 2);
     BallMotionResult moved;
@@ -388,6 +395,31 @@ void Simulation::update_direct(int threads) {
             for (int& k : sides)
                 if (k >= 0) k = gather_pos_[k];
     gather_.resize(slots);
+    // What each thread's gathered bond blocks use that another thread had last (CutReads),
+    // asked for kCutPrefetchLead blocks before the first of them in the pass's order, or at
+    // the start of the step when that is sooner.
+    cut_reads_.assign(threads, {});
+    {
+        std::vector<int> listed(n, -1);
+        for (int t = 0; t < threads; ++t) {
+            CutReads& cut = cut_reads_[t];
+            cut.slot_lo = t == 0 ? 0 : next[t - 1];
+            cut.slot_hi = next[t];
+            const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
+            for (int q = 0; q < blk_hi - blk_lo; ++q) {
+                const int blk = params.reversed_sums ? blk_hi - 1 - q : blk_lo + q;
+                if (!gathered_block_[blk]) continue;
+                if (cut.at < 0) cut.at = std::max(0, q - kCutPrefetchLead);
+                const int b_end = std::min(bonds.size(), (blk + 1) * BondLanes::kWidth);
+                for (int b = blk * BondLanes::kWidth; b < b_end; ++b)
+                    for (const int ball : {bonds.i[b], bonds.j[b]})
+                        if (holder[ball] == -2 && listed[ball] != t) {
+                            listed[ball] = t;
+                            cut.balls.push_back(ball);
+                        }
+            }
+        }
+    }
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
     // thread may take), not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
@@ -461,7 +493,9 @@ void Simulation::bond_pass(int t) {
     // Blocks and their lanes in the sums' order (update_direct): from the first pair, or with
     // reversed sums from the last.
     const bool reversed = params.reversed_sums;
+    const int prefetch_at = cut_reads_[t].at;
     for (int q = 0; q < blk_hi - blk_lo; ++q) {
+        if (q == prefetch_at && q > 0) prefetch_cut(t);  // at 0: pair_phase asked already
         const int blk = reversed ? blk_hi - 1 - q : blk_lo + q;
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
@@ -531,25 +565,37 @@ void Simulation::bond_pass(int t) {
     }
 }
 
-void Simulation::contact_pass(int t) {
-    const bool uniform = uniform_;
-    const LinearContact::Params& cp = material.contact;
-    const ContactLaneConstants constants{dt_, cp};
+void Simulation::prefetch_cut(int t) const {
+    // Shared balls moved by another thread last step, and slots that another thread read:
+    // asked for all at once, the transfers from the other core overlap, where the pass's own
+    // loads would wait for a few at a time. Two-thread step bench, alternating with the pass
+    // as it was (bench/README.md, session 12): the gathered blocks took 50-150 ns less each
+    // when lines moved slowly between the cores, and nothing changed when they moved fast.
+    const CutReads& cut = cut_reads_[t];
+    for (const double* a : {balls.x.data(), balls.v.data(), balls.w.data()})
+        for (const int b : cut.balls) {
+            // A ball's three doubles may straddle two lines.
+            __builtin_prefetch(a + 3 * b, 0, 3);
+            __builtin_prefetch(a + 3 * b + 2, 0, 3);
+        }
+    const char* lo = reinterpret_cast<const char*>(gather_.data() + cut.slot_lo);
+    const char* hi = reinterpret_cast<const char*>(gather_.data() + cut.slot_hi);
+    for (const char* p = lo; p < hi; p += 64) __builtin_prefetch(p, 1, 3);  // to be written
+}
+
+int Simulation::contact_scan(int t) {
     const int* ci = contacts.i.data();
     const int* cj = contacts.j.data();
     const double* radius = balls.radius.data();
     const double* x = balls.x.data();
-    const double* v = balls.v.data();
-    const double* w = balls.w.data();
     double* fs = contacts.fs.data();
     double* fn = contacts.fn.data();
-    const LoadSink sink{balls.f.data(), balls.t.data(), gather_.data()};
     const int c_lo = contact_cut_[t], c_hi = contact_cut_[t + 1];
 
     // First the candidates whose balls touch, with no branch on each: while a grain packs,
     // touching or not is a coin toss, and the mispredictions cost more than the test. The test
     // is the scalar kernel's early exit (d.squaredNorm() > reach^2): no force and no shear
-    // history, written here; the touching ones' are overwritten below. A contact whose fn is 0
+    // history, written here; the touching ones' are overwritten in contact_loads. A contact whose fn is 0
     // has no load (its slot is stale, and every reader skips it), so only the touching write
     // theirs.
     std::vector<int>& touching = touching_[t];
@@ -569,9 +615,26 @@ void Simulation::contact_pass(int t) {
             fs[3 * c + d] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(fs[3 * c + d]) & keep);
         fn[c] = 0.0;
     }
+    return count;
+}
 
-    // Then the touching ones, a block of lanes at a time, the blocks and their lanes in the
-    // sums' order (update_direct): from the first contact, or with reversed sums the last.
+void Simulation::contact_loads(int t, int count) {
+    const bool uniform = uniform_;
+    const LinearContact::Params& cp = material.contact;
+    const ContactLaneConstants constants{dt_, cp};
+    const int* ci = contacts.i.data();
+    const int* cj = contacts.j.data();
+    const double* radius = balls.radius.data();
+    const double* x = balls.x.data();
+    const double* v = balls.v.data();
+    const double* w = balls.w.data();
+    double* fs = contacts.fs.data();
+    double* fn = contacts.fn.data();
+    const LoadSink sink{balls.f.data(), balls.t.data(), gather_.data()};
+    const std::vector<int>& touching = touching_[t];
+
+    // The touching ones (contact_scan), a block of lanes at a time, the blocks and their lanes
+    // in the sums' order (update_direct): from the first contact, or with reversed sums the last.
     ContactLanes lanes;
     lanes.uniform = uniform;
     if (uniform) {
