@@ -17,7 +17,10 @@
 // share the caches, the memory and the host): the two one-thread copies, and the specimen's
 // two halves in ball order (each core's working set when two threads share one copy). They
 // show what the two cores give on this job with no cost of splitting it, and the two-thread
-// run is also given as a share of each. Last, thread 0's stages on CPU 0 in each setting.
+// run is also given as a share of each. A third control runs the halves one step a call,
+// first each on its own and then meeting at a spin barrier after every step, as two threads
+// sharing one specimen meet: what meeting alone costs, with no line shared. Last, thread 0's
+// stages on CPU 0 in each setting.
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
@@ -35,6 +38,7 @@
 #include "solver/neighbors.h"
 #include "solver/packing_io.h"
 #include "solver/simulation.h"
+#include "solver/spin_barrier.h"
 #include "cpus.h"
 
 using namespace fragkit;
@@ -121,9 +125,17 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     // waits for the other core (their shared caches, memory and the host still count). Each
     // advances in short bursts until the first to reach `steps` stops both, so both run loaded
     // for the whole window; each time a step is its own window's length over its steps.
-    auto run_apart = [&](Simulation& sim0, Simulation& sim1, long steps) {
+    // Pace::free takes one step a call instead of ten. With Pace::lockstep each takes one step
+    // a call and the two meet at a spin barrier after every step, `steps` steps each: they then
+    // wait for each other as two threads sharing one specimen do, but share no lines, so
+    // against Pace::free this is what meeting alone costs (each core's jitter from step to
+    // step, beyond the slower one's pace).
+    enum class Pace { bursts, free, lockstep };
+    auto run_apart = [&](Simulation& sim0, Simulation& sim1, long steps, Pace pace = Pace::bursts) {
         std::atomic<int> ready{0};
         std::atomic<bool> stop{false};
+        SpinBarrier meet;
+        meet.reset(2, true);
         double per_step[2];
         auto body = [&](int k) {
             Simulation& sim = k == 0 ? sim0 : sim1;
@@ -132,12 +144,18 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
             ready.fetch_add(1);
             while (ready.load() < 2) {
             }
-            constexpr long kBurst = 10;
+            const long burst = pace == Pace::bursts ? 10 : 1;
             long done = 0;
             const auto t0 = std::chrono::steady_clock::now();
-            while (!stop.load(std::memory_order_relaxed)) {
-                sim.advance(kBurst);
-                done += kBurst;
+            if (pace == Pace::lockstep) {
+                for (; done < steps; ++done) {
+                    sim.advance(1);
+                    meet.wait();
+                }
+            }
+            while (pace != Pace::lockstep && !stop.load(std::memory_order_relaxed)) {
+                sim.advance(burst);
+                done += burst;
                 if (done >= steps) stop.store(true);
             }
             per_step[k] =
@@ -159,7 +177,7 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     // threads could give), and the two threads' over that sum (the share of it they give).
     // The halves' throughput is counted in bond-steps, as the whole's.
     std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean, apart, of_apart, halves,
-        of_halves;
+        of_halves, lockstep;
     const double bonds = both.bonds.size();
     for (int r = 0; r < rounds; ++r) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
@@ -167,6 +185,11 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         t2s.push_back(run(both, 2, cpu0, kChunk));
         const auto [a0, a1] = run_apart(on0, on1, kChunk);
         const auto [h0, h1] = run_apart(half0, half1, kChunk);
+        const auto [f0, f1] = run_apart(half0, half1, kChunk, Pace::free);
+        const auto [l0, l1] = run_apart(half0, half1, kChunk, Pace::lockstep);
+        // Meeting every step, a step takes at least the slower half's free step; what it takes
+        // beyond that is the meeting's cost: the slower free step over the lockstep one.
+        lockstep.push_back(std::max(f0, f1) / std::max(l0, l1));
         const double halves_rate = (half0.bonds.size() / h0 + half1.bonds.size() / h1) / bonds;
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
         slower.push_back(std::max(speed0, speed1) / std::min(speed0, speed1));
@@ -214,6 +237,10 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
                 half0.bonds.size(), half1.bonds.size(), quantile(halves, 0.5),
                 quantile(halves, 0.1), quantile(halves, 0.9), quantile(of_halves, 0.5),
                 quantile(of_halves, 0.1), quantile(of_halves, 0.9));
+    std::printf("  the two halves meeting after every step, the slower one's step not meeting / the "
+                "step meeting (one step a call): "
+                "%.3f (%.3f-%.3f)\n",
+                quantile(lockstep, 0.5), quantile(lockstep, 0.1), quantile(lockstep, 0.9));
     return 0;
 }
 
