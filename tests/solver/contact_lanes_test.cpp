@@ -13,7 +13,8 @@
 namespace fragkit {
 namespace {
 
-// What Simulation::contact_pass computed for a touching candidate before it was vectorised.
+// What the contact pass (Simulation::contact_pass, now contact_loads) computed for a touching
+// candidate before it was vectorised.
 struct Scalar {
     Vec3 f, ti, tj, fs;
     double fn;
