@@ -237,9 +237,8 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
                 half0.bonds.size(), half1.bonds.size(), quantile(halves, 0.5),
                 quantile(halves, 0.1), quantile(halves, 0.9), quantile(of_halves, 0.5),
                 quantile(of_halves, 0.1), quantile(of_halves, 0.9));
-    std::printf("  the two halves meeting after every step, the slower one's step not meeting / the "
-                "step meeting (one step a call): "
-                "%.3f (%.3f-%.3f)\n",
+    std::printf("  the two halves meeting after every step, the slower one's step not meeting "
+                "/ the step meeting (one step a call): %.3f (%.3f-%.3f)\n",
                 quantile(lockstep, 0.5), quantile(lockstep, 0.1), quantile(lockstep, 0.9));
     return 0;
 }

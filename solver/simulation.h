@@ -329,9 +329,9 @@ private:
     /// -1 where the pair pass adds the load to the ball's sum directly.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
     /// Per thread, what its gathered bond blocks use that another thread had last: the shared
-    /// balls they read (their state was moved by whichever thread took their chunk) and the
-    /// thread's own region of gather_ (read by that thread), asked for at its bond pass's
-    /// position `at` (step.cpp, prefetch_cut); at = -1: the thread has no gathered block.
+    /// balls they read (moved by whichever thread took their chunk) and the thread's own
+    /// region of gather_, [slot_lo, slot_hi) (read by whichever thread gathered it), asked for
+    /// at its bond pass's position `at` (step.cpp, prefetch_cut); -1: no gathered block.
     struct CutReads {
         std::vector<int> balls;
         int slot_lo = 0, slot_hi = 0;

@@ -595,9 +595,9 @@ int Simulation::contact_scan(int t) {
     // First the candidates whose balls touch, with no branch on each: while a grain packs,
     // touching or not is a coin toss, and the mispredictions cost more than the test. The test
     // is the scalar kernel's early exit (d.squaredNorm() > reach^2): no force and no shear
-    // history, written here; the touching ones' are overwritten in contact_loads. A contact whose fn is 0
-    // has no load (its slot is stale, and every reader skips it), so only the touching write
-    // theirs.
+    // history, written here; the touching ones' are overwritten in contact_loads. A contact
+    // whose fn is 0 has no load (its slot is stale, and every reader skips it), so only the
+    // touching write theirs.
     std::vector<int>& touching = touching_[t];
     touching.resize(c_hi - c_lo);
     int count = 0;
