@@ -283,12 +283,6 @@ void Simulation::update_direct(int threads) {
         pair_split_.reset(threads);
         balance_steps_ = 0;
     }
-    // The thread whose share of `count` items holds item k.
-    auto owner = [&](int count, int k) {
-        int t = 0;
-        while (t + 1 < threads && pair_split_.share(count, t + 1).first <= k) ++t;
-        return t;
-    };
     // The ball contacts (sorted by i) are cut where the bonds are: thread t takes those whose
     // ball i is at or past the i of its first bond. Cut by count instead, the two lists' cuts
     // fall at different balls wherever contacts are denser than bonds (near the walls, in
@@ -338,13 +332,48 @@ void Simulation::update_direct(int threads) {
     gather_start_.assign(n + 1, 0);
     gather_contact_.clear();
     std::vector<int> writer;  // per slot, the thread that computes its pair
+    std::vector<int*> slot_of;  // per slot, its entry in bond_slot_ or contact_slot_
+    gathered_block_.assign(blocks, 0);
     // Per ball: the thread that computes all its pairs and sums it, -1 for none (no pairs),
-    // -2 for several.
-    std::vector<int> holder(n);
-    auto bond_thread = [&](int p) { return owner(blocks, p / BondLanes::kWidth); };
+    // -2 for several. A list's pairs are sorted, each thread's share of them is one range,
+    // and a ball's pairs in a list are its j pairs and then its i run, in pair order
+    // (Incidence): so the threads of its pairs run from its first pair's to its last's. Only
+    // a ball where those differ (a few hundred along a cut, of thousands) needs the walk over
+    // its pairs below. Walking every ball, update_direct took 1.4-1.8 M cycles on the step
+    // bench's specimen; 0.39-0.43 M now (bench/README.md, session 13). With several threads
+    // it runs after every rebuild and every move of the shares, while the others wait.
+    std::vector<int> holder(n, -1);
+    // Thread t's bonds: its blocks', [bond_cut[t], bond_cut[t + 1]).
+    std::vector<int> bond_cut(threads + 1, bonds.size());
+    for (int t = 0; t < threads; ++t)
+        bond_cut[t] =
+            std::min(bonds.size(), pair_split_.share(blocks, t).first * BondLanes::kWidth);
+    auto bond_thread = [&](int p) {
+        int t = 0;
+        while (t + 1 < threads && bond_cut[t + 1] <= p) ++t;
+        return t;
+    };
+    auto span = [](const Incidence& inc, int b, auto thread_of, int& lo, int& hi) {
+        const int j_lo = inc.start_j[b], j_hi = inc.start_j[b + 1];
+        const int i_lo = inc.start_i[b], i_hi = inc.start_i[b + 1];
+        if (j_lo == j_hi && i_lo == i_hi) return;  // no pairs in this list
+        lo = std::min(lo, thread_of(j_lo < j_hi ? inc.as_j[j_lo] : i_lo));
+        hi = std::max(hi, thread_of(i_lo < i_hi ? i_hi - 1 : inc.as_j[j_hi - 1]));
+    };
     for (int b = 0; b < n; ++b) {
         gather_start_[b] = static_cast<int>(gather_contact_.size());
-        int lead = -1, hold = -1;
+        int lo = threads, hi = -1;
+        span(bond_inc_, b, bond_thread, lo, hi);
+        span(contact_inc_, b, contact_owner, lo, hi);
+        if (hi < 0) continue;  // no pairs
+        if (lo == hi) {        // all in one share: summed on the fly
+            holder[b] = lo;
+            has_sum_[b] = 1;
+            sum_zero_[lo].push_back(b);
+            continue;
+        }
+        holder[b] = -2;
+        int lead = -1;
         bool leading = true;
         auto list = [&](std::vector<std::array<int, 2>>& slot, const Incidence& inc, bool contact,
                         auto thread_of) {
@@ -352,9 +381,10 @@ void Simulation::update_direct(int threads) {
                 const int u = thread_of(p);
                 if (lead < 0) lead = u;
                 leading = leading && u == lead;
-                hold = hold == -1 || hold == u ? u : -2;
                 if (leading) return;
                 slot[p][side] = static_cast<int>(gather_contact_.size());
+                slot_of.push_back(&slot[p][side]);
+                if (!contact) gathered_block_[p / BondLanes::kWidth] = 1;
                 gather_contact_.push_back(contact ? p : -1);
                 writer.push_back(u);
             };
@@ -368,16 +398,10 @@ void Simulation::update_direct(int threads) {
         };
         list(bond_slot_, bond_inc_, false, bond_thread);
         list(contact_slot_, contact_inc_, true, contact_owner);
-        holder[b] = hold;
-        if (lead < 0) continue;
         has_sum_[b] = 1;
         sum_zero_[lead].push_back(b);
     }
     gather_start_[n] = static_cast<int>(gather_contact_.size());
-    gathered_block_.assign(blocks, 0);
-    for (int b = 0; b < bonds.size(); ++b)
-        if (bond_slot_[b][0] >= 0 || bond_slot_[b][1] >= 0)
-            gathered_block_[b / BondLanes::kWidth] = 1;
     // Where the slots lie: one region per writing thread, each in the gather's order. In the
     // gather's order a ball's slots go from one writer to the other at the cut, and the lines
     // they share were written by both cores at once in the pair phase (false sharing); laid
@@ -390,10 +414,7 @@ void Simulation::update_direct(int threads) {
     for (int t = 0; t < threads; ++t) next[t + 1] += next[t];
     gather_pos_.resize(slots);
     for (int k = 0; k < slots; ++k) gather_pos_[k] = next[writer[k]]++;
-    for (auto* slot : {&bond_slot_, &contact_slot_})
-        for (auto& sides : *slot)
-            for (int& k : sides)
-                if (k >= 0) k = gather_pos_[k];
+    for (int* k : slot_of) *k = gather_pos_[*k];
     gather_.resize(slots);
     // What each thread's gathered bond blocks use that another thread had last (CutReads),
     // asked for kCutPrefetchLead blocks before the first of them in the pass's order, or at
