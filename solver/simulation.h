@@ -298,7 +298,8 @@ private:
     std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
     /// Per thread, its own balls as runs [first, second), moved in its pair phase (step.cpp).
     std::vector<std::vector<std::pair<int, int>>> own_;
-    /// The other balls, as runs [first, second) of at most kChunkBalls, in ball order; chunk k
+    /// The other balls (with pairs in several threads' shares, and the few between them that
+    /// kFillGap adds), as runs [first, second) of at most kChunkBalls, in ball order; chunk k
     /// of the shared phase is runs chunk_start_[k] .. chunk_start_[k + 1] (kChunkBalls balls,
     /// the last one fewer), taken from queue_.
     std::vector<std::pair<int, int>> shared_;
@@ -308,6 +309,14 @@ private:
     /// shares after a barrier, alternating every 200 steps in one run (one-off, 58 rounds, five
     /// runs): 1.3-2.5% less time a step. Chunks of 8-40 balls gained 0.6-1.8% (bench/README.md).
     static constexpr int kChunkBalls = 64;
+    /// Along a cut the balls with pairs in two shares come a few at a time, 1-3 of the other
+    /// thread's own balls between them (the step bench's specimen: 318-332 in 53-59 runs). Those
+    /// few lie on cache lines that hold shared balls too (24 bytes a ball in each array), and
+    /// as own balls they made the integration run over some 50 runs of a few balls on each
+    /// side. Gaps of fewer than kFillGap balls are moved in the shared phase with the balls
+    /// around them: two-thread step bench, alternating with no filling, ahead in 6 of 6
+    /// pairs, 0.887 to 0.903 of the halves (bench/README.md, session 13).
+    static constexpr int kFillGap = 4;
     bool spin_waits_ = true;  ///< each thread has a core (a waiter spins before it yields)
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
     /// Per bond block: a bond of it has a slot on one side.

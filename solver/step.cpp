@@ -99,7 +99,9 @@ struct LoadSink {
 // A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on
 // the fly by that thread, in the sums' order from zero, without reading the loads back. Such
 // balls (and balls with no pairs) are the thread's own, moved in its pair phase: no other
-// thread reads them then, since none of their pairs is in another thread's shares. The shared
+// thread reads them then, since none of their pairs is in another thread's shares. (A few
+// lying among the shared balls are moved with them instead, their sums complete once their
+// thread has arrived: Simulation::kFillGap.) The shared
 // balls, whose pairs are in two threads' shares (one layer of balls at each cut between
 // shares; with one thread there are none), have the leading part of their sum formed on the
 // fly by one thread and the rest added from their slots, in the same order, by whichever
@@ -441,13 +443,25 @@ void Simulation::update_direct(int threads) {
             }
         }
     }
+    // Fewer than kFillGap balls between two balls with pairs in several shares are moved with
+    // them in the shared phase (filled), rather than by their holder in its pair phase.
+    std::vector<std::uint8_t> filled(n, 0);
+    for (int b = 0, last = -1; b < n; ++b) {
+        if (holder[b] != -2) continue;
+        if (last >= 0 && b - last - 1 < kFillGap)
+            std::fill(filled.begin() + last + 1, filled.begin() + b, 1);
+        last = b;
+    }
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
-    // thread may take), not taken by a thread before it. The rest are shared.
+    // thread may take), not filled and not taken by a thread before it. The rest are shared.
     std::vector<std::uint8_t> taken(n, 0);
     own_.assign(threads, {});
     for (int t = 0; t < threads; ++t)
         for_each_run(
-            n, [&](int k) { return !taken[k] && (holder[k] == t || holder[k] == -1); },
+            n,
+            [&](int k) {
+                return !taken[k] && !filled[k] && (holder[k] == t || holder[k] == -1);
+            },
             [&](int lo, int hi) {
                 std::fill(taken.begin() + lo, taken.begin() + hi, 1);
                 own_[t].emplace_back(lo, hi);
