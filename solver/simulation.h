@@ -337,18 +337,20 @@ private:
     /// Per bond and per ball contact: where the slots of its ball i and ball j lie in gather_,
     /// -1 where the pair pass adds the load to the ball's sum directly.
     std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
-    /// Per thread, what its gathered bond blocks use that another thread had last: the shared
-    /// balls they read (moved by whichever thread took their chunk) and the thread's own
-    /// region of gather_, [slot_lo, slot_hi) (read by whichever thread gathered it), asked for
-    /// at its bond pass's position `at` (step.cpp, prefetch_cut); -1: no gathered block.
+    /// Per thread, what its bond blocks use that another thread had last: the balls of the
+    /// shared phase they read (moved by whichever thread took their chunk) and the thread's
+    /// own region of gather_, [slot_lo, slot_hi) (read by whichever thread gathered it), asked
+    /// for at its bond pass's position `at` (step.cpp, prefetch_cut); -1: no block reads one.
+    /// Two-thread step bench, alternating with only the gathered blocks' (which left the last
+    /// thread none): ahead in 5 of 7 pairs, 0.898 to 0.905 of the halves (session 13).
     struct CutReads {
         std::vector<int> balls;
         int slot_lo = 0, slot_hi = 0;
         int at = -1;
     };
     std::vector<CutReads> cut_reads_;
-    /// How many bond blocks ahead of the first gathered one prefetch_cut asks (a block takes
-    /// about 0.6-1 us on the bench's machine, so this is several microseconds' warning).
+    /// How many bond blocks ahead of the first that reads a ball of the shared phase prefetch_cut
+    /// asks (a block takes about 0.6-1 us on the bench's machine: several microseconds' warning).
     static constexpr int kCutPrefetchLead = 8;
     bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
     int direct_threads_ = 0;  ///< the thread count the sums' tables are for; 0 = stale

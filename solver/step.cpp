@@ -418,9 +418,21 @@ void Simulation::update_direct(int threads) {
     for (int k = 0; k < slots; ++k) gather_pos_[k] = next[writer[k]]++;
     for (int* k : slot_of) *k = gather_pos_[*k];
     gather_.resize(slots);
-    // What each thread's gathered bond blocks use that another thread had last (CutReads),
-    // asked for kCutPrefetchLead blocks before the first of them in the pass's order, or at
-    // the start of the step when that is sooner.
+    // Fewer than kFillGap balls between two balls with pairs in several shares are moved with
+    // them in the shared phase (filled), rather than by their holder in its pair phase.
+    std::vector<std::uint8_t> filled(n, 0);
+    for (int b = 0, last = -1; b < n; ++b) {
+        if (holder[b] != -2) continue;
+        if (last >= 0 && b - last - 1 < kFillGap)
+            std::fill(filled.begin() + last + 1, filled.begin() + b, 1);
+        last = b;
+    }
+    // What each thread's bond blocks use that another thread had last (CutReads): the balls
+    // moved in the shared phase that they read, and the thread's slots. Asked for
+    // kCutPrefetchLead blocks before the first block that reads such a ball, in the pass's
+    // order, or at the start of the step when that is sooner. With reversed sums thread 0's
+    // blocks that do are its gathered ones, first in its pass; the last thread's have no
+    // slots (its slots are ball contacts'), last in its pass.
     cut_reads_.assign(threads, {});
     {
         std::vector<int> listed(n, -1);
@@ -431,26 +443,20 @@ void Simulation::update_direct(int threads) {
             const auto [blk_lo, blk_hi] = pair_split_.share(blocks, t);
             for (int q = 0; q < blk_hi - blk_lo; ++q) {
                 const int blk = params.reversed_sums ? blk_hi - 1 - q : blk_lo + q;
-                if (!gathered_block_[blk]) continue;
-                if (cut.at < 0) cut.at = std::max(0, q - kCutPrefetchLead);
                 const int b_end = std::min(bonds.size(), (blk + 1) * BondLanes::kWidth);
+                bool reads = false;
                 for (int b = blk * BondLanes::kWidth; b < b_end; ++b)
                     for (const int ball : {bonds.i[b], bonds.j[b]})
-                        if (holder[ball] == -2 && listed[ball] != t) {
-                            listed[ball] = t;
-                            cut.balls.push_back(ball);
+                        if (holder[ball] == -2 || filled[ball]) {
+                            reads = true;
+                            if (listed[ball] != t) {
+                                listed[ball] = t;
+                                cut.balls.push_back(ball);
+                            }
                         }
+                if (reads && cut.at < 0) cut.at = std::max(0, q - kCutPrefetchLead);
             }
         }
-    }
-    // Fewer than kFillGap balls between two balls with pairs in several shares are moved with
-    // them in the shared phase (filled), rather than by their holder in its pair phase.
-    std::vector<std::uint8_t> filled(n, 0);
-    for (int b = 0, last = -1; b < n; ++b) {
-        if (holder[b] != -2) continue;
-        if (last >= 0 && b - last - 1 < kFillGap)
-            std::fill(filled.begin() + last + 1, filled.begin() + b, 1);
-        last = b;
     }
     // Each thread's own balls: the runs of balls it holds (or that have no pairs, which any
     // thread may take), not filled and not taken by a thread before it. The rest are shared.
