@@ -309,8 +309,8 @@ private:
     /// shares after a barrier, alternating every 200 steps in one run (one-off, 58 rounds, five
     /// runs): 1.3-2.5% less time a step. Chunks of 8-40 balls gained 0.6-1.8% (bench/README.md).
     static constexpr int kChunkBalls = 64;
-    /// Along a cut the balls with pairs in two shares come a few at a time, 1-3 of the other
-    /// thread's own balls between them (the step bench's specimen: 318-332 in 53-59 runs). Those
+    /// Along a cut the balls with pairs in two shares come a few at a time, 1-3 balls of one
+    /// thread's own between them (the step bench's specimen: 318-332 in 53-59 runs). Those
     /// few lie on cache lines that hold shared balls too (24 bytes a ball in each array), and
     /// as own balls they made the integration run over some 50 runs of a few balls on each
     /// side. Gaps of fewer than kFillGap balls are moved in the shared phase with the balls

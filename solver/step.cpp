@@ -342,7 +342,7 @@ void Simulation::update_direct(int threads) {
     // (Incidence): so the threads of its pairs run from its first pair's to its last's. Only
     // a ball where those differ (a few hundred along a cut, of thousands) needs the walk over
     // its pairs below. Walking every ball, update_direct took 1.4-1.8 M cycles on the step
-    // bench's specimen; 0.39-0.43 M now (bench/README.md, session 13). With several threads
+    // bench's specimen; 0.4-0.7 M now (bench/README.md, session 13). With several threads
     // it runs after every rebuild and every move of the shares, while the others wait.
     std::vector<int> holder(n, -1);
     // Thread t's bonds: its blocks', [bond_cut[t], bond_cut[t + 1]).
