@@ -86,31 +86,28 @@ struct LoadSink {
 //   begin_step   (thread 0) the neighbour check and rebuild, the time-step check, the split
 //   -- barrier --
 //   pair_phase   (each thread) which of its ball contacts touch; its share of the bonds,
-//                then of the touching contacts, writing
-//                each pair's load to a ball summed on the fly or to a gathered ball's slot;
-//                it arrives (its slots are written); then its own balls: wall contacts,
-//                resultant, integration
+//                then of the touching contacts, writing each pair's load to a ball summed
+//                on the fly or to a gathered ball's slot; it arrives (its slots are
+//                written); then its own balls: wall contacts, resultant, integration
 //   -- every thread has arrived --
 //   shared_phase (each thread) chunks of the shared balls, gathered and moved, while any are
 //                left (chunk_queue.h)
 //   -- barrier --
 //   end_step     (thread 0) the walls' totals, the step's checks, the break events
 //
-// A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on
-// the fly by that thread, in the sums' order from zero, without reading the loads back. Such
-// balls (and balls with no pairs) are the thread's own, moved in its pair phase: no other
-// thread reads them then, since none of their pairs is in another thread's shares. (A few
-// lying among the shared balls are moved with them instead, their sums complete once their
-// thread has arrived: Simulation::kFillGap.) The shared
-// balls, whose pairs are in two threads' shares (one layer of balls at each cut between
-// shares; with one thread there are none), have the leading part of their sum formed on the
-// fly by one thread and the rest added from their slots, in the same order, by whichever
-// thread takes their chunk. They need only the pair loads, so a thread may start on them once
-// every thread has arrived, while a late one still moves its own balls (which neither read nor
-// write a shared ball). Every sum is formed in the same
-// order whatever the thread count and the shares, so the state is bitwise the same for any
-// number of threads, and the shares are free to follow the threads' measured speeds
-// (work_split.h).
+// A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on the
+// fly by that thread, in the sums' order from zero, without reading the loads back. Such balls
+// (and balls with no pairs) are the thread's own, moved in its pair phase: no other thread reads
+// them then, since none of their pairs is in another thread's shares. (A few lying among the
+// shared balls are moved with them instead, their sums complete once their thread has arrived:
+// Simulation::kFillGap.) The shared balls, whose pairs are in two threads' shares (one layer of
+// balls at each cut between shares; with one thread there are none), have the leading part of
+// their sum formed on the fly by one thread and the rest added from their slots, in the same
+// order, by whichever thread takes their chunk. They need only the pair loads, so a thread may
+// start on them once every thread has arrived, while a late one still moves its own balls (which
+// neither read nor write a shared ball). Every sum is formed in the same order whatever the
+// thread count and the shares, so the state is bitwise the same for any number of threads, and
+// the shares are free to follow the threads' measured speeds (work_split.h).
 std::uint32_t Simulation::advance(long steps) {
     if (steps <= 0) return kStepOk;
     // Equal balls (every packing fragkit makes): one bond section for all, no radii staged.
