@@ -1,6 +1,7 @@
 // What the threads' meeting points cost on this machine (solver/spin_barrier.h says why it
 // matters): an empty OpenMP parallel region (a fork and a join), an OpenMP barrier, and the
-// solver's SpinBarrier, each with two threads that arrive together, as medians over rounds.
+// solver's SpinBarrier, each with two threads that arrive together, as medians over rounds;
+// then a cache line's round trip between the two cores, and the SpinBarrier with one thread late.
 // Then what a system call costs the pass after it: a sweep touching one line in each page of
 // 5 MB (about a step's working set), best of many, with and without a system call before each
 // sweep. Where the kernel's page-table isolation runs without PCID, each call empties the TLB
@@ -17,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <vector>
@@ -81,6 +83,55 @@ int main() {
     });
     std::printf("2 threads: empty OpenMP region %.2f us, OpenMP barrier %.2f us, SpinBarrier %.2f us\n",
                 region, omp_barrier, spin_barrier);
+
+    // What moving one cache line between the two cores takes: each thread, pinned, waits for
+    // the counter to reach its turn and passes it on. A round trip is two transfers, and every
+    // meeting point of a step (and every line at the cut between the threads' shares) pays at
+    // least one. Then the SpinBarrier as a step meets it, with one thread late: the threads
+    // take turns doing a fixed piece of work before they wait, and what a round takes beyond
+    // that work is what the barrier adds after the late thread's arrival.
+    alignas(64) std::atomic<long> turn{0};
+    const double round_trip = per_call_us(100000, [&](int reps) {
+        turn.store(0);
+#pragma omp parallel num_threads(2)
+        {
+            const int t = omp_get_thread_num();
+            fragkit::bench::pin_to_cpu(cpus[t]);
+            for (long k = t; k < 2L * reps; k += 2) {
+                while (turn.load(std::memory_order_acquire) != k) __builtin_ia32_pause();
+                turn.store(k + 1, std::memory_order_release);
+            }
+        }
+    });
+    constexpr int kWork = 4000;  // about 2-5 us of dependent multiply-adds
+    double work_sink = 1.0;
+    auto work = [&work_sink] {
+        double x = work_sink;
+        for (int k = 0; k < kWork; ++k) {
+            x = x * 1.0000001 + 1e-9;
+            asm volatile("" : "+x"(x));  // one dependent chain, not folded away
+        }
+        work_sink = x;
+    };
+    fragkit::bench::pin_to_cpu(cpus[0]);
+    const double work_alone = per_call_us(20000, [&](int reps) {
+        for (int k = 0; k < reps; ++k) work();
+    });
+    const double late_round = per_call_us(20000, [&](int reps) {
+#pragma omp parallel num_threads(2)
+        {
+            const int t = omp_get_thread_num();
+            fragkit::bench::pin_to_cpu(cpus[t]);
+            for (int k = 0; k < reps; ++k) {
+                if (k % 2 == t) work();
+                spin.wait();
+            }
+        }
+    });
+    fragkit::bench::pin_to_cpu(cpus[0]);
+    std::printf("a cache line between CPU %d and CPU %d and back: %.3f us; SpinBarrier after a late "
+                "thread's arrival: %.3f us (a round %.3f us, its work alone %.3f us)\n",
+                cpus[0], cpus[1], round_trip, late_round - work_alone, late_round, work_alone);
 
     constexpr std::size_t kPage = 4096, kPages = 1280;  // 5 MB
     std::vector<char> mem(kPages * kPage, 1);

@@ -26,28 +26,37 @@ public:
     ChunkQueue& operator=(const ChunkQueue&) { return *this; }
 
     /// `chunks` chunks for `threads` threads, each with a core of its own (`spin`: a waiter
-    /// spins a while before it yields) or not. Call while no thread uses the queue (before a
-    /// barrier that the threads pass before they use it).
+    /// spins a while before it yields) or not, and no arrivals yet. Call while no thread uses
+    /// the queue (before a barrier that the threads pass before they use it).
     void reset(int threads, int chunks, bool spin) {
         if (threads != threads_) {
             shares_ = std::make_unique<Share[]>(threads);
             threads_ = threads;
         }
-        auto cut = [&](int t) {
-            return static_cast<std::uint64_t>(static_cast<long>(chunks) * t / threads);
-        };
-        for (int t = 0; t < threads; ++t)
-            shares_[t].span.store(cut(t) | cut(t + 1) << 32, std::memory_order_relaxed);
         arrived_.store(0, std::memory_order_relaxed);
         spins_ = spin ? kSpinsBeforeYield : 0;
+        reset_shares(chunks);
+    }
+    /// The next round's `chunks` chunks, each thread's share whole again; the arrivals go on
+    /// counting. Call after every take of the round before, and before the calling thread
+    /// arrives for the next (the others take chunks only once it has arrived).
+    void reset_shares(int chunks) {
+        auto cut = [&](int t) {
+            return static_cast<std::uint64_t>(static_cast<long>(chunks) * t / threads_);
+        };
+        for (int t = 0; t < threads_; ++t)
+            shares_[t].span.store(cut(t) | cut(t + 1) << 32, std::memory_order_relaxed);
     }
 
-    /// The calling thread's part of what the chunks need is written (release: a thread that
-    /// wait_arrivals returned to sees it).
+    /// The calling thread's part of what this round's chunks need is written (release: a
+    /// thread that wait_arrivals returned to sees it). Once a round: a thread may arrive for
+    /// the next round while another still waits for this one's arrivals, so they are counted
+    /// from the reset, never cleared between rounds.
     void arrive() { arrived_.fetch_add(1, std::memory_order_release); }
-    /// Returns once every thread has arrived.
-    void wait_arrivals() const {
-        spin_until([&] { return arrived_.load(std::memory_order_acquire) >= threads_; }, spins_);
+    /// Returns once every thread has arrived for `rounds` rounds since the reset.
+    void wait_arrivals(long rounds) const {
+        const long all = rounds * threads_;
+        spin_until([&] { return arrived_.load(std::memory_order_acquire) >= all; }, spins_);
     }
 
     /// A chunk for thread t: the front of its own share, else the back of another thread's;
@@ -78,7 +87,7 @@ private:
     std::unique_ptr<Share[]> shares_;
     int threads_ = 0;
     int spins_ = 0;
-    alignas(64) std::atomic<int> arrived_{0};
+    alignas(64) std::atomic<long> arrived_{0};
 };
 
 }  // namespace fragkit

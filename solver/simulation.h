@@ -196,23 +196,42 @@ private:
     bool needs_rebuild() const;
 
     // Stages of one step (step.cpp), run by advance in one parallel region for all its steps.
-    /// Thread 0, before the step: the neighbour check and rebuild, the time-step check, the
-    /// threads' split; returns a problem that stops the run before the step.
+    /// Thread 0, before a step that begins in full: the neighbour check and rebuild, the
+    /// time-step check, the threads' split; returns a problem that stops the run before it.
     std::uint32_t begin_step(int threads);
-    /// Thread t: its shares of the pairs, then its own balls moved.
-    void pair_phase(int t);
+    /// Thread t, step k of the call: its shares of the pairs, then its own balls moved.
+    void pair_phase(int t, long k);
     /// Thread t, after every pair phase: its share of the shared balls, gathered and moved.
     void shared_phase(int t);
-    /// Thread 0, after every thread's part: totals, checks and events; returns a problem found.
-    std::uint32_t end_step();
+    /// Thread 0, after step k's every part: totals, checks and events; returns a problem found.
+    std::uint32_t end_step(long k);
+    /// What a thread needs of end_step's state to decide, without waiting for thread 0, how
+    /// the next step begins: its own copy, updated as end_step updates the members (the same
+    /// operations in the same order, so every thread's copy is bitwise the members).
+    struct StepOutlook {
+        std::vector<Vec3> wall_displacement;
+        double max_move_excess = 0.0, ke_max = 0.0;
+        int growth_streak = 0, balance_steps = 0;
+    };
+    /// The outlook from the members (while thread 0 changes none of them).
+    void sync_outlook(StepOutlook& o) const;
+    /// After a step: moves the outlook on as end_step moves the members, sets `stop` where
+    /// end_step will report a problem, and returns whether the next step must begin in full
+    /// (begin_step has work: a rebuild, or new shares).
+    bool look_ahead(StepOutlook& o, bool& stop) const;
+    /// Per thread, the steps it has finished after the step's last barrier (step.cpp).
+    StepProgress progress_;
     /// Thread 0's stage times: add the time since the last lap to `stage` (others: nothing).
     void lap(int t, int stage);
     double lap_from_ = 0.0;  ///< [s], steady clock
     SpinBarrier barrier_;     ///< the region's barrier (spin_barrier.h)
     BallMotion motion_{};     ///< the balls' arrays as the integration takes them, this step
     bool uniform_ = true;     ///< every ball has the same radius (checked once a call)
-    std::vector<BondBreakEvent> broken_;  ///< bonds broken this step, in the order found
-    void bond_pass(int t);  // thread t's share of the bonds (step.cpp)
+    /// Bonds broken at step k of the call, in the order found, in broken_[k % 2]: a thread may
+    /// find the next step's while thread 0 still emits this one's. Their step and time are
+    /// set when end_step emits them.
+    std::array<std::vector<BondBreakEvent>, 2> broken_;
+    void bond_pass(int t, long step_k);  // thread t's share of the bonds, step step_k (step.cpp)
     /// Thread t's share of the ball contacts in two parts: which touch (returns how many;
     /// they are listed in touching_[t]), then their laws and loads.
     int contact_scan(int t);

@@ -17,6 +17,7 @@
 #include <sched.h>
 
 #include <atomic>
+#include <memory>
 
 namespace fragkit {
 
@@ -79,6 +80,46 @@ private:
     alignas(64) std::atomic<unsigned> generation_{0};
     alignas(64) int threads_ = 1;
     int spins_ = kSpinsBeforeYield;
+};
+
+/// How far each thread of a region has got: thread t says it has finished its part of step k
+/// (finish), and a thread about to overwrite what others may still read of an earlier step
+/// waits until every thread has said so (wait_all). Where the threads would otherwise meet at
+/// a barrier, only the thread that needs the others' progress waits, and only for as long as
+/// it must.
+class StepProgress {
+public:
+    StepProgress() = default;
+    // A copy starts afresh (a Simulation stays copyable); reset it before use.
+    StepProgress(const StepProgress&) {}
+    StepProgress& operator=(const StepProgress&) { return *this; }
+
+    /// For `threads` threads, none past step 0; call while no thread uses it.
+    void reset(int threads, bool spin) {
+        if (threads != threads_) {
+            done_ = std::make_unique<Slot[]>(threads);
+            threads_ = threads;
+        }
+        for (int t = 0; t < threads; ++t) done_[t].steps.store(0, std::memory_order_relaxed);
+        spins_ = spin ? kSpinsBeforeYield : 0;
+    }
+    /// Thread t has finished its part of `steps` steps (release: what it wrote before is
+    /// visible to a thread that wait_all returned to).
+    void finish(int t, long steps) { done_[t].steps.store(steps, std::memory_order_release); }
+    /// Returns once every thread has finished `steps` steps.
+    void wait_all(long steps) const {
+        for (int u = 0; u < threads_; ++u)
+            spin_until([&] { return done_[u].steps.load(std::memory_order_acquire) >= steps; },
+                       spins_);
+    }
+
+private:
+    struct alignas(64) Slot {  // a line each: a thread's own writes stay in its cache
+        std::atomic<long> steps{0};
+    };
+    std::unique_ptr<Slot[]> done_;
+    int threads_ = 0;
+    int spins_ = 0;
 };
 
 }  // namespace fragkit

@@ -10,6 +10,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cassert>
 #include <bit>
 #include <chrono>
 #include <exception>
@@ -83,17 +85,32 @@ struct LoadSink {
 
 // The steps run in one parallel region for the whole call, each a sequence of named stages:
 //
-//   begin_step   (thread 0) the neighbour check and rebuild, the time-step check, the split
-//   -- barrier --
+//   begin_step   (thread 0, a step that begins in full) the neighbour check and rebuild, the
+//                time-step check, the split
+//   -- barrier (a step that begins in full) --
 //   pair_phase   (each thread) which of its ball contacts touch; its share of the bonds,
 //                then of the touching contacts, writing each pair's load to a ball summed
 //                on the fly or to a gathered ball's slot; it arrives (its slots are
-//                written); then its own balls: wall contacts, resultant, integration
+//                written); once every thread has finished the step before, its own balls:
+//                wall contacts, resultant, integration
 //   -- every thread has arrived --
 //   shared_phase (each thread) chunks of the shared balls, gathered and moved, while any are
 //                left (chunk_queue.h)
 //   -- barrier --
+//   look_ahead   (each thread) how the next step begins, and whether the run stops
 //   end_step     (thread 0) the walls' totals, the step's checks, the break events
+//
+// Most steps begin with no rebuild and no new shares: begin_step has nothing to do, and the
+// threads do not meet before them. Each thread decides that on its own, from its copy of what
+// end_step updates (StepOutlook), so the others start the next step's pair passes while thread
+// 0 ends this one. Nothing they do before their own balls touches what end_step reads or
+// writes (the walls, the wall contacts, the threads' motion results); a thread moves its own
+// balls only once every thread has finished the step before (progress_), and the shared balls
+// only once every thread has arrived, which each does after that. The barrier between a
+// step's end and the next step's pairs, with thread 0 ending the step meanwhile, was 1.7-3.0
+// us a step of waiting for the others on the two-thread step bench (bench/README.md, session
+// 14). A step that begins in full (the first of a call, a rebuild, new shares, the last,
+// which keeps every pair's load) still meets at a barrier after begin_step.
 //
 // A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on the
 // fly by that thread, in the sums' order from zero, without reading the loads back. Such balls
@@ -117,10 +134,12 @@ std::uint32_t Simulation::advance(long steps) {
     const bool parallel = n > params.parallel_min_balls;
     std::uint32_t status = kStepOk;
     // begin_step and end_step (a rebuild's allocations, the events) may throw; an exception
-    // must not leave an OpenMP region, so thread 0 keeps it, every thread stops at the next
-    // barrier, and it is rethrown after the region, as it was thrown before the region spanned
-    // the steps.
+    // must not leave an OpenMP region, so thread 0 keeps it and the threads stop together:
+    // at the next barrier, or, where the others are already on the next step, after that
+    // step's last barrier (failed_at: the step whose end_step threw, which a thread still at
+    // that step must not act on). It is rethrown after the region.
     std::exception_ptr error;
+    std::atomic<long> failed_at{steps};
     constexpr std::uint32_t kStopForError = ~std::uint32_t{0};
     auto guarded = [&](auto stage) {
         try {
@@ -136,30 +155,101 @@ std::uint32_t Simulation::advance(long steps) {
         if (t == 0) {
             spin_waits_ = threads <= omp_get_num_procs();  // a system call: once a call
             barrier_.reset(threads, spin_waits_);
+            queue_.reset(threads, 0, spin_waits_);
+            progress_.reset(threads, spin_waits_);
         }
 #pragma omp barrier
-        for (long s = 0; s < steps; ++s) {
-            if (t == 0) {
-                // Only the last step keeps every pair's load, for the diagnostics that read
-                // them.
-                keep_loads_ = s + 1 == steps;
-                if (status == kStepOk)  // else the last step's
-                    guarded([&] { return begin_step(threads); });
-                lap_from_ = clock_seconds();
+        StepOutlook outlook;
+        bool full = true;  // the call's first step begins in full
+        for (long k = 0; k < steps; ++k) {
+            if (full) {
+                if (t == 0) {
+                    // begin_step changes what a thread still looking ahead from the step
+                    // before reads (the motion results, the rebuild's references).
+                    progress_.wait_all(k);
+                    // Only the last step keeps every pair's load, for the diagnostics that
+                    // read them.
+                    keep_loads_ = k + 1 == steps;
+                    if (status == kStepOk)  // else the last step's
+                        guarded([&] { return begin_step(threads); });
+                    lap_from_ = clock_seconds();
+                }
+                barrier_.wait();
+                if (status != kStepOk) break;  // every thread reads the same status
+                sync_outlook(outlook);  // thread 0 changes none of it before this step's end
+            } else if (t == 0) {
+                queue_.reset_shares(std::max(0, static_cast<int>(chunk_start_.size()) - 1));
             }
-            barrier_.wait();
-            if (status != kStepOk) break;  // every thread reads the same status
-            pair_phase(t);
-            queue_.wait_arrivals();
+            pair_phase(t, k);
+            queue_.wait_arrivals(k + 1);
             lap(t, 4);
             shared_phase(t);
             barrier_.wait();
-            if (t == 0) guarded([&] { return end_step(); });
+            if (failed_at.load(std::memory_order_relaxed) < k) break;  // the barrier orders it
+            bool stop = false;
+            // The last step keeps every pair's load, which the threads' passes read: thread 0
+            // sets that before a barrier.
+            full = look_ahead(outlook, stop) || k + 2 == steps;
+            if (t == 0) {
+                const auto e0 = Clock::now();
+                guarded([&] { return end_step(k); });
+                if (error) failed_at.store(k, std::memory_order_relaxed);
+                // While thread 0 ends the step the others go on with the next, so its share
+                // of that one's pairs pays for the time.
+                if (!full) pair_split_.add_busy(0, seconds_since(e0));
+                // Its outlook and the members agree (the asserts are on in the debug preset).
+                assert(error || stop == (status != kStepOk));
+                assert(error || full || stop || !needs_rebuild());
+            }
+            progress_.finish(t, k + 1);
             lap(t, 5);
+            if (stop) break;  // every thread's outlook says so
         }
     }  // omp parallel
     if (error) std::rethrow_exception(error);
     return status;
+}
+
+void Simulation::sync_outlook(StepOutlook& o) const {
+    o.wall_displacement.resize(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) o.wall_displacement[w] = walls[w].displacement;
+    o.max_move_excess = max_move_excess_;
+    o.ke_max = ke_max_;
+    o.growth_streak = growth_streak_;
+    o.balance_steps = balance_steps_;
+}
+
+bool Simulation::look_ahead(StepOutlook& o, bool& stop) const {
+    // end_step's updates, in its order, on the outlook instead of the members.
+    bool new_shares = false;
+    if (balance_ && motion_parts_.size() > 1 && ++o.balance_steps >= kBalanceEvery) {
+        o.balance_steps = 0;
+        new_shares = true;  // if the cuts move; begin_step then rebuilds the sums' tables
+    }
+    double max_excess = o.max_move_excess, ke_max = 0.0;
+    bool finite = true;
+    for (const BallMotionResult& r : motion_parts_) {
+        max_excess = std::max(max_excess, r.max_excess);
+        ke_max = std::max(ke_max, r.ke_max);
+        finite = finite && r.finite;
+    }
+    o.max_move_excess = max_excess;
+    if (params.detect_instability) {
+        ke_max *= 0.5;
+        o.growth_streak =
+            (o.ke_max > 0.0 && ke_max > kEnergyGrowthFactor * o.ke_max) ? o.growth_streak + 1 : 0;
+        o.ke_max = ke_max;
+    }
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        o.wall_displacement[w] += walls[w].def.velocity * dt_;
+    stop = !finite || o.growth_streak >= kEnergyGrowthSteps;
+    // needs_rebuild, on the outlook.
+    const double half2 = 0.25 * skin_ * skin_;
+    bool rebuild = o.max_move_excess > 0.0 || groups_need_rebuild();
+    for (std::size_t w = 0; w < walls.size(); ++w)
+        rebuild = rebuild ||
+                  (o.wall_displacement[w] - wall_disp_at_rebuild_[w]).squaredNorm() > half2;
+    return new_shares || rebuild;
 }
 
 std::uint32_t Simulation::begin_step(int threads) {
@@ -173,7 +263,7 @@ std::uint32_t Simulation::begin_step(int threads) {
         status |= kStepTimestepTooLarge;
     if (status == kStepOk && direct_threads_ != threads) update_direct(threads);
     motion_parts_.assign(threads, BallMotionResult{});
-    queue_.reset(threads, std::max(0, static_cast<int>(chunk_start_.size()) - 1), spin_waits_);
+    queue_.reset_shares(std::max(0, static_cast<int>(chunk_start_.size()) - 1));
     motion_ = {balls.x.data(),        balls.v.data(),           balls.w.data(),
                balls.f.data(),        balls.t.data(),           x_at_rebuild_.data(),
                move_limit2_.data(),   balls.inv_mass.data(),    balls.inv_inertia.data(),
@@ -182,7 +272,7 @@ std::uint32_t Simulation::begin_step(int threads) {
     return status;
 }
 
-void Simulation::pair_phase(int t) {
+void Simulation::pair_phase(int t, long k) {
     const auto p0 = Clock::now();
     for (int b : sum_zero_[t]) {
         balls.f.col(b).setZero();
@@ -194,11 +284,14 @@ void Simulation::pair_phase(int t) {
     if (cut_reads_[t].at == 0) prefetch_cut(t);
     const int touching = contact_scan(t);
     lap(t, 2);
-    bond_pass(t);
+    bond_pass(t, k);
     lap(t, 1);
     contact_loads(t, touching);
     queue_.arrive();
     lap(t, 2);
+    // The walls, the wall contacts and the motion results that the step before's end (and
+    // every thread's look ahead) read are written from here on.
+    progress_.wait_all(k);
     BallMotionResult moved;
     for (const auto& [lo, hi] : own_[t]) moved = combine(moved, move_balls(lo, hi));
     motion_parts_[t] = moved;
@@ -214,7 +307,7 @@ void Simulation::shared_phase(int t) {
     motion_parts_[t] = moved;
 }
 
-std::uint32_t Simulation::end_step() {
+std::uint32_t Simulation::end_step(long k) {
     // Shares after the threads' speeds; a new pair split changes which balls are direct.
     if (balance_ && motion_parts_.size() > 1 && ++balance_steps_ >= kBalanceEvery) {
         balance_steps_ = 0;
@@ -247,12 +340,13 @@ std::uint32_t Simulation::end_step() {
         ke_max_ = ke_max;
     }
     for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt_;
-    if (!broken_.empty()) {
+    if (std::vector<BondBreakEvent>& broken = broken_[k % 2]; !broken.empty()) {
         // Rare path: emit the events in bond order (the order threads found them in varies).
-        std::sort(broken_.begin(), broken_.end(),
+        std::sort(broken.begin(), broken.end(),
                   [](const BondBreakEvent& a, const BondBreakEvent& b) { return a.bond < b.bond; });
-        events.insert(events.end(), broken_.begin(), broken_.end());
-        broken_.clear();
+        for (BondBreakEvent& e : broken) e.step = step, e.time = time;
+        events.insert(events.end(), broken.begin(), broken.end());
+        broken.clear();
     }
     ++step;
     time += dt_;
@@ -496,7 +590,7 @@ BallMotionResult Simulation::move_balls(int b_lo, int b_hi) {
     return advance_balls(motion_, b_lo, b_hi, dt_, params.damping, params.detect_instability);
 }
 
-void Simulation::bond_pass(int t) {
+void Simulation::bond_pass(int t, long step_k) {
     const bool uniform = uniform_;
     const ParallelBond::Params& bp = material.bond;
     const LinearContact::Params& cp = material.contact;
@@ -595,10 +689,11 @@ void Simulation::bond_pass(int t) {
                 lanes.verdict[k] == 1.0 ? BondState::BrokenTensile : BondState::BrokenShear;
             bonds.state[b] = mode;
             bonds.clear_forces(b);
-            const BondBreakEvent e{step, time, b, i, j, mode, balls.x.col(i) + g.arm_i * g.k.n,
+            // Its step and time are end_step's to set: thread 0 may be ending the step before.
+            const BondBreakEvent e{0, 0.0, b, i, j, mode, balls.x.col(i) + g.arm_i * g.k.n,
                                    g.k.n, stress.sigma, stress.tau};
 #pragma omp critical(fragkit_break_events)
-            broken_.push_back(e);
+            broken_[step_k % 2].push_back(e);
         }
     }
 }

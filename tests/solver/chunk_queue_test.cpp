@@ -86,7 +86,9 @@ TEST(ChunkQueue, EveryChunkIsTakenExactlyOnce) {
 }
 
 // What each thread writes before it arrives is what the others read once every thread has
-// arrived (plain writes: the arrivals are what order them).
+// arrived for that round (plain writes: the arrivals are what order them). The arrivals are
+// counted from one reset over every round, as the steps of one call count them; only the
+// shares are reset each round, by thread 0 before it arrives.
 TEST(ChunkQueue, WaitingForArrivalsSeesWhatEachThreadWroteBefore) {
     const int cores = omp_get_num_procs();
     for (const int threads : {2, 3}) {
@@ -100,12 +102,13 @@ TEST(ChunkQueue, WaitingForArrivalsSeesWhatEachThreadWroteBefore) {
 #pragma omp parallel num_threads(threads)
         {
             const int t = omp_get_thread_num();
+            if (t == 0) q.reset(threads, 0, spin);
+            barrier.wait();
             for (int r = 0; r < kRounds; ++r) {
-                if (t == 0) q.reset(threads, 0, spin);
-                barrier.wait();
+                if (t == 0) q.reset_shares(0);
                 slot[t] = r;
                 q.arrive();
-                q.wait_arrivals();
+                q.wait_arrivals(r + 1);
                 for (int u = 0; u < threads; ++u) errors[t] += slot[u] != r;
                 barrier.wait();
             }

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
+#include <cstdint>
+
 #include "solver/builders.h"
 
 namespace fragkit {
@@ -280,6 +283,46 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
         first[reversed] = hashes[0];
     }
     EXPECT_NE(first[0], first[1]);
+}
+
+// Within one call most steps begin without the threads meeting (step.cpp: a thread starts the
+// next step's pairs while thread 0 ends the step, and the break events get their step and time
+// then). A call of one step always begins in full. So the same fracture run in one call and in
+// calls of one step, on two and three threads, must give the same events, step and time bit for
+// bit, and the same state.
+TEST(Determinism, BreakEventsAreTheSameInOneCallAsInCallsOfOneStep) {
+    const int saved = omp_get_max_threads();
+    for (int threads : {2, 3}) {
+        SCOPED_TRACE(threads);
+        omp_set_num_threads(threads);
+        Simulation whole = crushed_block(true), stepped = crushed_block(true);
+        constexpr int kSteps = 2000;
+        ASSERT_EQ(whole.advance(kSteps), kStepOk);
+        std::vector<long> seen_at;  // per event, the step after which it was first there
+        for (int s = 0; s < kSteps; ++s) {
+            ASSERT_EQ(stepped.advance(1), kStepOk);
+            seen_at.resize(stepped.events.size(), s);
+        }
+        EXPECT_EQ(whole.step, kSteps);
+        EXPECT_EQ(whole.state_hash(), stepped.state_hash());
+        ASSERT_GT(whole.events.size(), 20u);
+        ASSERT_EQ(whole.events.size(), stepped.events.size());
+        for (std::size_t e = 0; e < whole.events.size(); ++e) {
+            const BondBreakEvent &a = whole.events[e], &b = stepped.events[e];
+            EXPECT_EQ(a.step, b.step) << e;
+            EXPECT_EQ(std::bit_cast<std::uint64_t>(a.time), std::bit_cast<std::uint64_t>(b.time)) << e;
+            EXPECT_EQ(a.bond, b.bond) << e;
+            EXPECT_EQ(a.mode, b.mode) << e;
+            EXPECT_EQ(std::bit_cast<std::uint64_t>(a.sigma), std::bit_cast<std::uint64_t>(b.sigma)) << e;
+            EXPECT_EQ(b.step, seen_at[e]) << e;  // the step it broke at
+        }
+        // Events come out in step order, and a step's in bond order.
+        for (std::size_t e = 1; e < whole.events.size(); ++e) {
+            const BondBreakEvent &a = whole.events[e - 1], &b = whole.events[e];
+            EXPECT_TRUE(a.step < b.step || (a.step == b.step && a.bond < b.bond)) << e;
+        }
+    }
+    omp_set_num_threads(saved);
 }
 
 // Loose balls (no bonds) squeezed between two plates and set moving: their contacts keep

@@ -1,6 +1,8 @@
 // The solver's spinning barrier: no thread leaves a round before every thread has entered it,
 // and what each wrote before the barrier is what the others read after it; also with more
-// threads than cores (a waiter must yield its core for the late thread to arrive).
+// threads than cores (a waiter must yield its core for the late thread to arrive). And the
+// threads' step progress: a thread that waits for every thread to finish a step sees what
+// each wrote before it said so, while the threads never meet.
 #include "solver/spin_barrier.h"
 
 #include <gtest/gtest.h>
@@ -59,6 +61,39 @@ TEST(SpinBarrier, ACopyIsAFreshBarrierForAsManyThreads) {
         c.wait();
         EXPECT_EQ(seen[0] + seen[1], 2);
     }
+}
+
+// Each round every thread writes a value of its own into a fresh cell (plain, not atomic: the
+// progress is what orders it) and says it has finished the round; then it waits for every
+// thread to have finished the round before and reads their cells of it. No barrier: a fast
+// thread runs ahead as far as the waits let it, as a step's thread does. A wait that returned
+// early shows as a cell not yet written (or as what the sanitizer builds report).
+int cells_read_early(int threads, int rounds, bool spin) {
+    StepProgress progress;
+    progress.reset(threads, spin);
+    std::vector<std::vector<long>> cell(threads, std::vector<long>(rounds, -1));
+    std::vector<int> errors(threads, 0);
+#pragma omp parallel num_threads(threads)
+    {
+        const int t = omp_get_thread_num();
+        for (int r = 0; r < rounds; ++r) {
+            if (r > 0) {
+                progress.wait_all(r);
+                for (int u = 0; u < threads; ++u) errors[t] += cell[u][r - 1] != 1000L * u + r - 1;
+            }
+            cell[t][r] = 1000L * t + r;
+            progress.finish(t, r + 1);
+        }
+    }
+    int total = 0;
+    for (int e : errors) total += e;
+    return total;
+}
+
+TEST(StepProgress, AThreadThatWaitsForAStepSeesWhatEveryThreadWroteBeforeFinishingIt) {
+    const int cores = omp_get_num_procs();
+    EXPECT_EQ(cells_read_early(2, 20000, 2 <= cores), 0);
+    EXPECT_EQ(cells_read_early(3, 2000, 3 <= cores), 0);  // more threads than cores
 }
 
 }  // namespace
