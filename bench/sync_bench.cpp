@@ -103,7 +103,7 @@ int main() {
             }
         }
     });
-    constexpr int kWork = 4000;  // about 2-5 us of dependent multiply-adds
+    constexpr int kWork = 4000;  // about 7 us of dependent multiply-adds on this machine
     double work_sink = 1.0;
     auto work = [&work_sink] {
         double x = work_sink;
@@ -129,8 +129,8 @@ int main() {
         }
     });
     fragkit::bench::pin_to_cpu(cpus[0]);
-    std::printf("a cache line between CPU %d and CPU %d and back: %.3f us; SpinBarrier after a late "
-                "thread's arrival: %.3f us (a round %.3f us, its work alone %.3f us)\n",
+    std::printf("a cache line between CPU %d and CPU %d and back: %.3f us; SpinBarrier after a "
+                "late thread's arrival: %.3f us (a round %.3f us, its work alone %.3f us)\n",
                 cpus[0], cpus[1], round_trip, late_round - work_alone, late_round, work_alone);
 
     constexpr std::size_t kPage = 4096, kPages = 1280;  // 5 MB

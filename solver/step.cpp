@@ -197,7 +197,8 @@ std::uint32_t Simulation::advance(long steps) {
                 // While thread 0 ends the step the others go on with the next, so its share
                 // of that one's pairs pays for the time.
                 if (!full) pair_split_.add_busy(0, seconds_since(e0));
-                // Its outlook and the members agree (the asserts are on in the debug preset).
+                // Its outlook and the members agree (asserted in Debug builds: the sanitize
+                // preset).
                 assert(error || stop == (status != kStepOk));
                 assert(error || full || stop || !needs_rebuild());
             }

@@ -307,13 +307,14 @@ TEST(Determinism, BreakEventsAreTheSameInOneCallAsInCallsOfOneStep) {
         EXPECT_EQ(whole.state_hash(), stepped.state_hash());
         ASSERT_GT(whole.events.size(), 20u);
         ASSERT_EQ(whole.events.size(), stepped.events.size());
+        auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
         for (std::size_t e = 0; e < whole.events.size(); ++e) {
             const BondBreakEvent &a = whole.events[e], &b = stepped.events[e];
             EXPECT_EQ(a.step, b.step) << e;
-            EXPECT_EQ(std::bit_cast<std::uint64_t>(a.time), std::bit_cast<std::uint64_t>(b.time)) << e;
+            EXPECT_EQ(bits(a.time), bits(b.time)) << e;
             EXPECT_EQ(a.bond, b.bond) << e;
             EXPECT_EQ(a.mode, b.mode) << e;
-            EXPECT_EQ(std::bit_cast<std::uint64_t>(a.sigma), std::bit_cast<std::uint64_t>(b.sigma)) << e;
+            EXPECT_EQ(bits(a.sigma), bits(b.sigma)) << e;
             EXPECT_EQ(b.step, seen_at[e]) << e;  // the step it broke at
         }
         // Events come out in step order, and a step's in bond order.
