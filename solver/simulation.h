@@ -203,11 +203,10 @@ private:
     void pair_phase(int t, long k);
     /// Thread t, after every pair phase: its share of the shared balls, gathered and moved.
     void shared_phase(int t);
-    /// Thread 0, after step k's every part: totals, checks and events; returns a problem found.
-    std::uint32_t end_step(long k);
-    /// What a thread needs of end_step's state to decide, without waiting for thread 0, how
-    /// the next step begins: its own copy, updated as end_step updates the members (the same
-    /// operations in the same order, so every thread's copy is bitwise the members).
+    /// What a thread needs of the step's outcome to decide, without waiting for thread 0, how
+    /// the next step begins: its own copy of the members that end_step updates, moved on by
+    /// look_ahead on every thread alike (so every copy is bitwise the others), and written
+    /// back to the members by end_step from thread 0's.
     struct StepOutlook {
         std::vector<Vec3> wall_displacement;
         double max_move_excess = 0.0, ke_max = 0.0;
@@ -215,10 +214,13 @@ private:
     };
     /// The outlook from the members (while thread 0 changes none of them).
     void sync_outlook(StepOutlook& o) const;
-    /// After a step: moves the outlook on as end_step moves the members, sets `stop` where
-    /// end_step will report a problem, and returns whether the next step must begin in full
-    /// (begin_step has work: a rebuild, or new shares).
-    bool look_ahead(StepOutlook& o, bool& stop) const;
+    /// Each thread, after every part of a step: moves the outlook on by the step's results,
+    /// says whether the shares are due to move and whether the neighbours need a rebuild
+    /// (then the next step begins in full), and returns the problem that stops the run.
+    std::uint32_t look_ahead(StepOutlook& o, bool& new_shares, bool& rebuild) const;
+    /// Thread 0, after step k's look_ahead: the new shares, the walls' totals, the outlook
+    /// into the members, the break events; returns `status`.
+    std::uint32_t end_step(long k, const StepOutlook& o, bool new_shares, std::uint32_t status);
     /// Per thread, the steps it has finished after the step's last barrier (step.cpp).
     StepProgress progress_;
     /// Thread 0's stage times: add the time since the last lap to `stage` (others: nothing).

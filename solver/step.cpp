@@ -98,7 +98,8 @@ struct LoadSink {
 //                left (chunk_queue.h)
 //   -- barrier --
 //   look_ahead   (each thread) how the next step begins, and whether the run stops
-//   end_step     (thread 0) the walls' totals, the step's checks, the break events
+//   end_step     (thread 0) new shares, the walls' totals, the outlook into the members, the
+//                break events
 //
 // Most steps begin with no rebuild and no new shares: begin_step has nothing to do, and the
 // threads do not meet before them. Each thread decides that on its own, from its copy of what
@@ -186,25 +187,25 @@ std::uint32_t Simulation::advance(long steps) {
             shared_phase(t);
             barrier_.wait();
             if (failed_at.load(std::memory_order_relaxed) < k) break;  // the barrier orders it
-            bool stop = false;
+            bool new_shares, rebuild;
+            const std::uint32_t outcome = look_ahead(outlook, new_shares, rebuild);
             // The last step keeps every pair's load, which the threads' passes read: thread 0
             // sets that before a barrier.
-            full = look_ahead(outlook, stop) || k + 2 == steps;
+            full = new_shares || rebuild || k + 2 == steps;
             if (t == 0) {
                 const auto e0 = Clock::now();
-                guarded([&] { return end_step(k); });
+                guarded([&] { return end_step(k, outlook, new_shares, outcome); });
                 if (error) failed_at.store(k, std::memory_order_relaxed);
                 // While thread 0 ends the step the others go on with the next, so its share
                 // of that one's pairs pays for the time.
                 if (!full) pair_split_.add_busy(0, seconds_since(e0));
-                // Its outlook and the members agree (asserted in Debug builds: the sanitize
-                // preset).
-                assert(error || stop == (status != kStepOk));
-                assert(error || full || stop || !needs_rebuild());
+                // The outlook's rebuild test is needs_rebuild's (asserted in Debug builds: the
+                // sanitize preset).
+                assert(error || rebuild == needs_rebuild());
             }
             progress_.finish(t, k + 1);
             lap(t, 5);
-            if (stop) break;  // every thread's outlook says so
+            if (outcome != kStepOk) break;  // every thread's outlook says so
         }
     }  // omp parallel
     if (error) std::rethrow_exception(error);
@@ -220,13 +221,14 @@ void Simulation::sync_outlook(StepOutlook& o) const {
     o.balance_steps = balance_steps_;
 }
 
-bool Simulation::look_ahead(StepOutlook& o, bool& stop) const {
-    // end_step's updates, in its order, on the outlook instead of the members.
-    bool new_shares = false;
+std::uint32_t Simulation::look_ahead(StepOutlook& o, bool& new_shares, bool& rebuild) const {
+    // The shares move every kBalanceEvery steps, after the threads' speeds (end_step).
+    new_shares = false;
     if (balance_ && motion_parts_.size() > 1 && ++o.balance_steps >= kBalanceEvery) {
         o.balance_steps = 0;
-        new_shares = true;  // if the cuts move; begin_step then rebuilds the sums' tables
+        new_shares = true;
     }
+    // Maxima and "all finite" do not depend on the order they are combined in.
     double max_excess = o.max_move_excess, ke_max = 0.0;
     bool finite = true;
     for (const BallMotionResult& r : motion_parts_) {
@@ -243,14 +245,16 @@ bool Simulation::look_ahead(StepOutlook& o, bool& stop) const {
     }
     for (std::size_t w = 0; w < walls.size(); ++w)
         o.wall_displacement[w] += walls[w].def.velocity * dt_;
-    stop = !finite || o.growth_streak >= kEnergyGrowthSteps;
     // needs_rebuild, on the outlook.
     const double half2 = 0.25 * skin_ * skin_;
-    bool rebuild = o.max_move_excess > 0.0 || groups_need_rebuild();
+    rebuild = o.max_move_excess > 0.0 || groups_need_rebuild();
     for (std::size_t w = 0; w < walls.size(); ++w)
         rebuild = rebuild ||
                   (o.wall_displacement[w] - wall_disp_at_rebuild_[w]).squaredNorm() > half2;
-    return new_shares || rebuild;
+    std::uint32_t status = kStepOk;
+    if (!finite) status |= kStepNonFinite;
+    if (o.growth_streak >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
+    return status;
 }
 
 std::uint32_t Simulation::begin_step(int threads) {
@@ -308,12 +312,10 @@ void Simulation::shared_phase(int t) {
     motion_parts_[t] = moved;
 }
 
-std::uint32_t Simulation::end_step(long k) {
+std::uint32_t Simulation::end_step(long k, const StepOutlook& o, bool new_shares,
+                                   std::uint32_t status) {
     // Shares after the threads' speeds; a new pair split changes which balls are direct.
-    if (balance_ && motion_parts_.size() > 1 && ++balance_steps_ >= kBalanceEvery) {
-        balance_steps_ = 0;
-        if (pair_split_.rebalance()) direct_threads_ = 0;
-    }
+    if (new_shares && pair_split_.rebalance()) direct_threads_ = 0;
     // The walls' totals, in wall-contact order.
     for (Wall& w : walls) {
         w.force.setZero();
@@ -325,22 +327,13 @@ std::uint32_t Simulation::end_step(long k) {
         w.force += wall_load_[c].f;
         ++w.contacts;
     }
-    // Maxima and "all finite" do not depend on the order they are combined in.
-    double max_excess = max_move_excess_, ke_max = 0.0;
-    bool finite = true;
-    for (const BallMotionResult& r : motion_parts_) {
-        max_excess = std::max(max_excess, r.max_excess);
-        ke_max = std::max(ke_max, r.ke_max);
-        finite = finite && r.finite;
-    }
-    max_move_excess_ = max_excess;
-    finite_ = finite;
-    if (params.detect_instability) {
-        ke_max *= 0.5;
-        growth_streak_ = (ke_max_ > 0.0 && ke_max > kEnergyGrowthFactor * ke_max_) ? growth_streak_ + 1 : 0;
-        ke_max_ = ke_max;
-    }
-    for (Wall& wall : walls) wall.displacement += wall.def.velocity * dt_;
+    // The rest of the step's outcome, as thread 0's look_ahead found it.
+    for (std::size_t w = 0; w < walls.size(); ++w) walls[w].displacement = o.wall_displacement[w];
+    max_move_excess_ = o.max_move_excess;
+    ke_max_ = o.ke_max;
+    growth_streak_ = o.growth_streak;
+    balance_steps_ = o.balance_steps;
+    finite_ = (status & kStepNonFinite) == 0;
     if (std::vector<BondBreakEvent>& broken = broken_[k % 2]; !broken.empty()) {
         // Rare path: emit the events in bond order (the order threads found them in varies).
         std::sort(broken.begin(), broken.end(),
@@ -351,9 +344,6 @@ std::uint32_t Simulation::end_step(long k) {
     }
     ++step;
     time += dt_;
-    std::uint32_t status = kStepOk;
-    if (!finite_) status |= kStepNonFinite;
-    if (growth_streak_ >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
     return status;
 }
 
