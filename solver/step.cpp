@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cassert>
 #include <bit>
+#include <cassert>
 #include <chrono>
 #include <exception>
 
