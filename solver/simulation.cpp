@@ -54,10 +54,17 @@ void Simulation::refresh() {
 }
 
 bool Simulation::needs_rebuild() const {
+    std::vector<Vec3> wall_displacement;
+    for (const Wall& w : walls) wall_displacement.push_back(w.displacement);
+    return needs_rebuild(max_move_excess_, wall_displacement);
+}
+
+bool Simulation::needs_rebuild(double max_move_excess,
+                               const std::vector<Vec3>& wall_displacement) const {
     const double half2 = 0.25 * skin_ * skin_;
-    if (max_move_excess_ > 0.0 || groups_need_rebuild()) return true;
+    if (max_move_excess > 0.0 || groups_need_rebuild()) return true;
     for (std::size_t w = 0; w < walls.size(); ++w)
-        if ((walls[w].displacement - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
+        if ((wall_displacement[w] - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
     return false;
 }
 

@@ -194,6 +194,9 @@ private:
     void rebuild_neighbours();
     void update_timestep();
     bool needs_rebuild() const;
+    /// The same test for a move excess and walls' travel other than the members' (a thread's
+    /// StepOutlook, step.cpp).
+    bool needs_rebuild(double max_move_excess, const std::vector<Vec3>& wall_displacement) const;
 
     // Stages of one step (step.cpp), run by advance in one parallel region for all its steps.
     /// Thread 0, before a step that begins in full: the neighbour check and rebuild, the

@@ -245,12 +245,7 @@ std::uint32_t Simulation::look_ahead(StepOutlook& o, bool& new_shares, bool& reb
     }
     for (std::size_t w = 0; w < walls.size(); ++w)
         o.wall_displacement[w] += walls[w].def.velocity * dt_;
-    // needs_rebuild, on the outlook.
-    const double half2 = 0.25 * skin_ * skin_;
-    rebuild = o.max_move_excess > 0.0 || groups_need_rebuild();
-    for (std::size_t w = 0; w < walls.size(); ++w)
-        rebuild = rebuild ||
-                  (o.wall_displacement[w] - wall_disp_at_rebuild_[w]).squaredNorm() > half2;
+    rebuild = needs_rebuild(o.max_move_excess, o.wall_displacement);
     std::uint32_t status = kStepOk;
     if (!finite) status |= kStepNonFinite;
     if (o.growth_streak >= kEnergyGrowthSteps) status |= kStepEnergyGrowth;
