@@ -1,6 +1,11 @@
 // Whole-step throughput of the solver on a bonded specimen of 3 mm balls the size of the
 // reference grain, squeezed between two plates (issue 2's benchmark). Reports the median over
 // repeats of ball-steps and bond-steps per second at each thread count, and the stage split.
+// Each round also runs two one-thread copies at once, and then the specimen's two halves at
+// once, one thread each, sharing nothing: what the machine's two cores give this job with no
+// cost of splitting it (the halves with a two-thread run's working set on each core), which
+// the two-thread run is given as a share of. Where the cores run at different speeds, these
+// ceilings fall below twice one thread's throughput, and so does any two-thread run's.
 //
 //   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
 //                      [--pair-sums]
@@ -92,26 +97,79 @@ double quantile(std::vector<double> v, double q) {
     return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
 }
 
+// Balls [lo, hi) as a specimen of their own. The halves in ball order are where the two
+// threads' shares of the pairs split the specimen (balls are in spatial order): each core's
+// working set when two threads share one copy, with no pair across the cut.
+Simulation half_specimen(const Particles& balls, int lo, int hi) {
+    std::vector<Vec3> x;
+    for (int b = lo; b < hi; ++b) x.push_back(balls.x.col(b));
+    return make_specimen(Particles::make(
+        x, std::vector<double>(balls.radius.data() + lo, balls.radius.data() + hi), 2400.0));
+}
+
+// Two one-thread simulations at once (two copies, or two halves), each on its own thread,
+// with nothing shared: what two cores give together on this job when no step waits for the
+// other core (their shared caches, memory and the host still count). Each advances in short
+// bursts until the first to reach `steps` stops both, so both run loaded for the whole window;
+// each time a step is its own window's length over its steps. Pace::free takes one step a call
+// instead of ten. With Pace::lockstep each takes one step a call and the two meet at a spin
+// barrier after every step, `steps` steps each: they then wait for each other as two threads
+// sharing one specimen do, but share no lines, so against Pace::free this is what meeting alone
+// costs (each core's jitter from step to step, beyond the slower one's pace). `cpus`, where
+// given, pins the two to those CPUs (and the caller back to the first); else the system places
+// them, as it does the threads of the standard runs.
+enum class Pace { bursts, free, lockstep };
+std::pair<double, double> run_apart(Simulation& sim0, Simulation& sim1, long steps, Pace pace,
+                                    const int* cpus = nullptr) {
+    std::atomic<int> ready{0};
+    std::atomic<bool> stop{false};
+    SpinBarrier meet;
+    meet.reset(2, true);
+    double per_step[2];
+    auto body = [&](int k) {
+        Simulation& sim = k == 0 ? sim0 : sim1;
+        if (cpus) bench::pin_to_cpu(cpus[k]);
+        omp_set_num_threads(1);
+        ready.fetch_add(1);
+        while (ready.load() < 2) {
+        }
+        const long burst = pace == Pace::bursts ? 10 : 1;
+        long done = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (pace == Pace::lockstep) {
+            for (; done < steps; ++done) {
+                sim.advance(1);
+                meet.wait();
+            }
+        }
+        while (pace != Pace::lockstep && !stop.load(std::memory_order_relaxed)) {
+            sim.advance(burst);
+            done += burst;
+            if (done >= steps) stop.store(true);
+        }
+        per_step[k] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / done;
+    };
+    std::thread other(body, 1);
+    body(0);
+    other.join();
+    if (cpus) bench::pin_to_cpu(cpus[0]);
+    return {per_step[0], per_step[1]};
+}
+
 // --per-core: see the file's comment. Each configuration has its own simulation, warmed up
 // first and then advanced in turns, so every round times all three in the same few tenths of
 // a second, and the two-thread copy keeps the shares it has settled on.
 int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     constexpr long kChunk = 200, kWarmupSteps = 1000;
     const int cpu0 = cpus[0], cpu1 = cpus[1];
+    const int pins[2] = {cpu0, cpu1};
     omp_set_num_threads(2);
 #pragma omp parallel
     bench::pin_to_cpu(cpus[omp_get_thread_num()]);  // the team's threads stay where they are put
     Simulation on0 = make_specimen(balls), on1 = make_specimen(balls), both = make_specimen(balls);
-    // The halves in ball order, where the two threads' shares of the pairs split the specimen
-    // (balls are in spatial order): each core's working set when two threads share one copy.
     const int n = balls.size();
-    auto half = [&](int lo, int hi) {
-        std::vector<Vec3> x;
-        for (int b = lo; b < hi; ++b) x.push_back(balls.x.col(b));
-        return make_specimen(Particles::make(
-            x, std::vector<double>(balls.radius.data() + lo, balls.radius.data() + hi), 2400.0));
-    };
-    Simulation half0 = half(0, n / 2), half1 = half(n / 2, n);
+    Simulation half0 = half_specimen(balls, 0, n / 2), half1 = half_specimen(balls, n / 2, n);
     auto run = [&](Simulation& sim, int threads, int cpu, long steps) {
         omp_set_num_threads(threads);
         bench::pin_to_cpu(cpu);
@@ -120,57 +178,10 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         bench::pin_to_cpu(cpu0);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
     };
-    // Two one-thread simulations at once (the two copies, or the two halves), one on each
-    // core, with nothing shared: what the two cores give together on this job when no step
-    // waits for the other core (their shared caches, memory and the host still count). Each
-    // advances in short bursts until the first to reach `steps` stops both, so both run loaded
-    // for the whole window; each time a step is its own window's length over its steps.
-    // Pace::free takes one step a call instead of ten. With Pace::lockstep each takes one step
-    // a call and the two meet at a spin barrier after every step, `steps` steps each: they then
-    // wait for each other as two threads sharing one specimen do, but share no lines, so
-    // against Pace::free this is what meeting alone costs (each core's jitter from step to
-    // step, beyond the slower one's pace).
-    enum class Pace { bursts, free, lockstep };
-    auto run_apart = [&](Simulation& sim0, Simulation& sim1, long steps, Pace pace = Pace::bursts) {
-        std::atomic<int> ready{0};
-        std::atomic<bool> stop{false};
-        SpinBarrier meet;
-        meet.reset(2, true);
-        double per_step[2];
-        auto body = [&](int k) {
-            Simulation& sim = k == 0 ? sim0 : sim1;
-            bench::pin_to_cpu(k == 0 ? cpu0 : cpu1);
-            omp_set_num_threads(1);
-            ready.fetch_add(1);
-            while (ready.load() < 2) {
-            }
-            const long burst = pace == Pace::bursts ? 10 : 1;
-            long done = 0;
-            const auto t0 = std::chrono::steady_clock::now();
-            if (pace == Pace::lockstep) {
-                for (; done < steps; ++done) {
-                    sim.advance(1);
-                    meet.wait();
-                }
-            }
-            while (pace != Pace::lockstep && !stop.load(std::memory_order_relaxed)) {
-                sim.advance(burst);
-                done += burst;
-                if (done >= steps) stop.store(true);
-            }
-            per_step[k] =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / done;
-        };
-        std::thread other(body, 1);
-        body(0);
-        other.join();
-        bench::pin_to_cpu(cpu0);
-        return std::pair{per_step[0], per_step[1]};
-    };
     run(on0, 1, cpu0, kWarmupSteps);
     run(on1, 1, cpu1, kWarmupSteps);
     run(both, 2, cpu0, kWarmupSteps);
-    run_apart(half0, half1, kWarmupSteps);
+    run_apart(half0, half1, kWarmupSteps, Pace::bursts, pins);
     // Per round: the times a step, the slower core's over the faster one's, and the two
     // threads' throughput over the faster core's and over the mean of the two.
     // Apart: the two copies' summed throughput over the faster core's alone (the most two
@@ -183,10 +194,10 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
         t1s.push_back(run(on1, 1, cpu1, kChunk));
         t2s.push_back(run(both, 2, cpu0, kChunk));
-        const auto [a0, a1] = run_apart(on0, on1, kChunk);
-        const auto [h0, h1] = run_apart(half0, half1, kChunk);
-        const auto [f0, f1] = run_apart(half0, half1, kChunk, Pace::free);
-        const auto [l0, l1] = run_apart(half0, half1, kChunk, Pace::lockstep);
+        const auto [a0, a1] = run_apart(on0, on1, kChunk, Pace::bursts, pins);
+        const auto [h0, h1] = run_apart(half0, half1, kChunk, Pace::bursts, pins);
+        const auto [f0, f1] = run_apart(half0, half1, kChunk, Pace::free, pins);
+        const auto [l0, l1] = run_apart(half0, half1, kChunk, Pace::lockstep, pins);
         // Meeting every step, a step takes at least the slower half's free step; what it takes
         // beyond that is the meeting's cost: the slower free step over the lockstep one.
         lockstep.push_back(std::max(f0, f1) / std::max(l0, l1));
@@ -319,7 +330,30 @@ int main(int argc, char** argv) {
     constexpr long kWarmupSteps = 1000;
     std::vector<double> secs[kConfigs];
     StageTimes stages[kConfigs];
+    // And each round, two one-thread copies at once, placed by the system as the threads of
+    // the runs above are: the steps a second the two cores give this job together with
+    // nothing shared, the ceiling that the two-thread run is given as a share of. On a
+    // machine whose cores run at different speeds this ceiling is below 2x the faster core.
+    // And the specimen's two halves at once, one thread each: the same, with each core's
+    // working set that of a two-thread run (the copies' is twice that) and no pair across the
+    // cut; counted in bond-steps, as the whole's steps.
+    std::vector<double> copies_rate, halves_rate;
+    const double all_bonds = make_specimen(balls).bonds.size();
     for (int r = 0; r < repeats; ++r) {
+        {
+            Simulation copy0 = make_specimen(balls), copy1 = make_specimen(balls);
+            run_apart(copy0, copy1, kWarmupSteps, Pace::bursts);
+            const auto [a0, a1] = run_apart(copy0, copy1, steps, Pace::bursts);
+            copies_rate.push_back(1 / a0 + 1 / a1);
+        }
+        {
+            const int n = balls.size();
+            Simulation half0 = half_specimen(balls, 0, n / 2);
+            Simulation half1 = half_specimen(balls, n / 2, n);
+            run_apart(half0, half1, kWarmupSteps, Pace::bursts);
+            const auto [h0, h1] = run_apart(half0, half1, steps, Pace::bursts);
+            halves_rate.push_back((half0.bonds.size() / h0 + half1.bonds.size() / h1) / all_bonds);
+        }
         for (int c = 0; c < kConfigs; ++c) {
             const auto [threads, check] = configs[c];
             omp_set_num_threads(threads);
@@ -378,6 +412,22 @@ int main(int argc, char** argv) {
                 "rounds)\n",
                 median(ratios), *std::min_element(ratios.begin(), ratios.end()),
                 *std::max_element(ratios.begin(), ratios.end()), repeats);
+    // Per round, the two at once over one thread, and the two-thread run over the two.
+    auto apart_line = [&](const char* label, const std::vector<double>& rate) {
+        std::vector<double> of_one, share;
+        for (int r = 0; r < repeats; ++r) {
+            of_one.push_back(rate[r] * secs[0][r] / steps);
+            share.push_back(steps / secs[1][r] / rate[r]);
+        }
+        std::printf("%s, at once and sharing nothing, / 1 thread, per round: median %.3fx (range "
+                    "%.3f-%.3f); 2 threads / them: median %.3f (range %.3f-%.3f)\n",
+                    label, median(of_one), *std::min_element(of_one.begin(), of_one.end()),
+                    *std::max_element(of_one.begin(), of_one.end()), median(share),
+                    *std::min_element(share.begin(), share.end()),
+                    *std::max_element(share.begin(), share.end()));
+    };
+    apart_line("two one-thread copies", copies_rate);
+    apart_line("the two halves, one thread each", halves_rate);
     // Noise from the machine only ever adds time, and two threads that wait for each other
     // every step lose whatever either one loses: the fastest runs show the code's own scaling,
     // the medians what this machine gave. Both are printed; neither replaces the other.
