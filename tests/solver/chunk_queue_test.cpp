@@ -7,6 +7,8 @@
 #include <omp.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "solver/spin_barrier.h"
@@ -38,7 +40,12 @@ TEST(ChunkQueue, AThreadTakesItsShareFromTheFrontThenTheOthersFromTheBack) {
 // Threads take chunks at once, round after round; each round every chunk must be taken by
 // exactly one thread. Each chunk takes a little work, and thread 0 starts each round late, so
 // the others use up their shares and then take from the back of thread 0's while it takes
-// from the front: the same word, from two threads at once.
+// from the front: the same word, from two threads at once. Whether a late start is late
+// enough depends on the scheduler: with the test's threads sharing a core (ctest runs other
+// tests beside it), thread 0 could take every chunk of every round before another thread ran,
+// and no chunk would ever be stolen. So every 8th round thread 0 starts only once another
+// thread has taken one of its chunks (after a second without, it stops waiting for good, and
+// the check below fails).
 int chunks_not_taken_once(int threads, int chunks, int rounds, bool spin) {
     ChunkQueue q;
     SpinBarrier barrier;
@@ -47,6 +54,8 @@ int chunks_not_taken_once(int threads, int chunks, int rounds, bool spin) {
     std::vector<std::vector<int>> mine(threads);
     int wrong = 0, stolen_from_0 = 0;
     const int own_end = chunks / threads;  // thread 0's share is [0, own_end)
+    std::atomic<bool> stolen{false};       // this round, a chunk of thread 0's share was stolen
+    bool timed_out = false;                // thread 0's: no chunk was stolen in a second
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num();
@@ -55,12 +64,24 @@ int chunks_not_taken_once(int threads, int chunks, int rounds, bool spin) {
             for (int d = 0; d < 20 * units; ++d) work.fetch_add(1, std::memory_order_relaxed);
         };
         for (int r = 0; r < rounds; ++r) {
-            if (t == 0) q.reset(threads, chunks, spin);
+            if (t == 0) {
+                q.reset(threads, chunks, spin);
+                stolen.store(false, std::memory_order_relaxed);
+            }
             barrier.wait();
-            if (t == 0) some_work(own_end / 2);
+            if (t == 0 && r % 8 == 0 && !timed_out) {
+                const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+                while (!stolen.load(std::memory_order_relaxed) && !timed_out) {
+                    std::this_thread::yield();
+                    timed_out = std::chrono::steady_clock::now() > give_up;
+                }
+            } else if (t == 0) {
+                some_work(own_end / 2);
+            }
             mine[t].clear();
             for (int k; (k = q.next(t)) >= 0;) {
                 mine[t].push_back(k);
+                if (t != 0 && k < own_end) stolen.store(true, std::memory_order_relaxed);
                 some_work(1);
             }
             barrier.wait();
