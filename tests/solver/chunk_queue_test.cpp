@@ -44,8 +44,8 @@ TEST(ChunkQueue, AThreadTakesItsShareFromTheFrontThenTheOthersFromTheBack) {
 // enough depends on the scheduler: with the test's threads sharing a core (ctest runs other
 // tests beside it), thread 0 could take every chunk of every round before another thread ran,
 // and no chunk would ever be stolen. So every 8th round thread 0 starts only once another
-// thread has taken one of its chunks (after a second without, it stops waiting for good, and
-// the check below fails).
+// thread has taken one of its chunks (after a second without, it stops waiting for good: a
+// queue that never steals then fails the check below instead of hanging the test).
 int chunks_not_taken_once(int threads, int chunks, int rounds, bool spin) {
     ChunkQueue q;
     SpinBarrier barrier;
