@@ -304,12 +304,10 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-    {
-        Simulation probe = make_specimen(balls);
-        std::printf("specimen: %s\n  %d balls, %d bonds, %d contact candidates, dt=%.3e s\n",
-                    what.c_str(), balls.size(), probe.bonds.size(), probe.contacts.size(),
-                    probe.dt());
-    }
+    // The specimen as every run starts it: its counts, for the report and the rates.
+    const Simulation probe = make_specimen(balls);
+    std::printf("specimen: %s\n  %d balls, %d bonds, %d contact candidates, dt=%.3e s\n",
+                what.c_str(), balls.size(), probe.bonds.size(), probe.contacts.size(), probe.dt());
     if (per_core_rounds > 0) {
         const std::vector<int> cpus = bench::allowed_cpus();
         if (cpus.size() < 2) {
@@ -338,7 +336,7 @@ int main(int argc, char** argv) {
     // working set that of a two-thread run (the copies' is twice that) and no pair across the
     // cut; counted in bond-steps, as the whole's steps.
     std::vector<double> copies_rate, halves_rate;
-    const double all_bonds = make_specimen(balls).bonds.size();
+    const double all_bonds = probe.bonds.size();
     for (int r = 0; r < repeats; ++r) {
         {
             Simulation copy0 = make_specimen(balls), copy1 = make_specimen(balls);
@@ -384,7 +382,6 @@ int main(int argc, char** argv) {
         }
     }
     auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
-    const Simulation probe = make_specimen(balls);
     const double base = median(secs[0]);
     for (int c = 0; c < kConfigs; ++c) {
         const auto [threads, check] = configs[c];
