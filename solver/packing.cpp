@@ -15,6 +15,7 @@ std::vector<WallDef> vessel(const PackingParams& p) {
         w.name = name;
         w.point = point;
         w.normal = normal;
+        w.friction = 0.0;  // genesis is frictionless, vessel included
         walls.push_back(w);
     };
     const double h = p.height / 2, a = p.diameter / 2;
@@ -24,6 +25,7 @@ std::vector<WallDef> vessel(const PackingParams& p) {
             tube.name = "vessel_side";
             tube.kind = WallKind::Tube;
             tube.radius = a;
+            tube.friction = 0.0;
             walls.push_back(tube);
             plane("vessel_bottom", Vec3(0, 0, -h), Vec3(0, 0, 1));
             plane("vessel_top", Vec3(0, 0, h), Vec3(0, 0, -1));
@@ -42,6 +44,7 @@ std::vector<WallDef> vessel(const PackingParams& p) {
             shell.name = "vessel";
             shell.kind = WallKind::Shell;
             shell.radius = a;
+            shell.friction = 0.0;
             walls.push_back(shell);
             break;
         }

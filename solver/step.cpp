@@ -815,7 +815,8 @@ void Simulation::wall_contact(int c) {
     k.dtheta_b.setZero();
     const LinearContact::Stiffness s = LinearContact::stiffness(cp, r, r);
     Vec3 fs = wall_contacts.fs.col(c);
-    const LinearContact::Force lf = LinearContact::compute(k, s, cp.friction, fs);
+    // Stiffness from the wall law; friction is each wall's own (a case may mix them).
+    const LinearContact::Force lf = LinearContact::compute(k, s, w.def.friction, fs);
     wall_contacts.fs.col(c) = fs;
     wall_contacts.fn[c] = lf.fn;
     if (lf.fn == 0.0) return;  // no load: finish_balls and the totals skip it

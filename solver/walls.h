@@ -28,6 +28,8 @@ struct WallDef {
     double half_v = 0;     ///< rectangle: half extent along normal x u_axis [m]
     double radius = 0;     ///< cylinder, tube and shell: radius [m]
     Vec3 velocity{0, 0, 0};  ///< prescribed velocity [m/s]
+    /// Ball-wall friction coefficient mu of this wall [-]; Table 1's, as LinearContact::Params.
+    double friction = 0.5;
 };
 
 struct Wall {

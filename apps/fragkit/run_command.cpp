@@ -65,9 +65,13 @@ nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
                         {"sum_order", s.sum_order},
                         {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},
                         {"max_unbalanced_ratio_loading", s.max_unbalanced_loading},
+                        {"drift_at_peak_m", s.drift_at_peak},
+                        {"max_drift_before_drop_m", s.max_drift},
+                        {"final_drift_m", s.final_drift},
                         {"walls", walls},
                         {"packing", packing_json(s.packing)}};
     if (!s.error.empty()) j["error"] = s.error;
+    if (!s.message.empty()) j["message"] = s.message;
     return j;
 }
 
@@ -79,6 +83,9 @@ void print_summary(const RunSummary& s, const std::string& history) {
     std::printf("  peak load %.4g kN at %.4g mm of top-wall travel (stop: %s)\n",
                 s.peak_load / 1e3, s.travel_at_peak * 1e3, s.stop_reason.c_str());
     std::printf("  broken bonds: %d tensile, %d shear\n", s.broken_tensile, s.broken_shear);
+    std::printf("  grain centroid drift: %.3f mm at the peak, %.3f mm at most before the drop, "
+                "%.3f mm at the end\n",
+                s.drift_at_peak * 1e3, s.max_drift * 1e3, s.final_drift * 1e3);
     std::printf("  unbalanced force ratio while loading: mean %.2e, max %.2e\n",
                 s.mean_unbalanced_loading, s.max_unbalanced_loading);
     for (const WallSummary& w : s.walls)
@@ -227,6 +234,9 @@ void run_command(RunArgs a) {
     } else if (!s.error.empty()) {
         std::fprintf(stderr, "fragkit run: stopped: %s; the history is kept\n", s.error.c_str());
         set_exit_code(1);
+    } else if (!s.message.empty()) {
+        // An escape is a result (the history says how the run ended), not a failure to run.
+        std::fprintf(stderr, "fragkit run: stopped: %s; the history is kept\n", s.message.c_str());
     }
 }
 

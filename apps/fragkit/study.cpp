@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -92,12 +93,28 @@ struct Row {
     std::string name, base, kind;
     int walls = 0, seed = 0, seed_index = 0;
     double peak = 0, travel = 0;
+    std::string stop;         ///< how the run ended (History::stop_reason)
+    double drift_at_peak = 0; ///< grain centroid drift at the peak [m]
     int main_fragments = 0, tensile = 0, shear = 0;
     std::string mode, tsoungui, sukumaran;
     double tsoungui_ratio = 0;
     std::string history, crack_peak, crack_end;
     Curve curve;
 };
+
+// A run gives a strength only if its load dropped: the grain broke.
+bool broke(const Row& r) { return r.stop == "load_drop"; }
+
+std::string stop_text(const Row& r) {
+    char b[96];
+    if (r.stop == "load_drop") return "load drop";
+    if (r.stop == "escaped") {
+        std::snprintf(b, sizeof b, "escaped: drift %.2f mm at the peak", r.drift_at_peak * 1e3);
+        return b;
+    }
+    if (r.stop == "max_travel") return "travel cap, no load drop";
+    return r.stop;
+}
 
 std::string series_of(const std::string& name) {
     if (name.rfind("diametral_", 0) == 0) return "diametral: contact type";
@@ -274,6 +291,8 @@ void study_command(const StudyArgs& a) {
             const int pr = h.peak_row();
             r.peak = h.series[pr].force[h.top_wall];
             r.travel = h.series[pr].travel[h.top_wall];
+            r.stop = h.stop_reason.empty() ? "not recorded" : h.stop_reason;
+            r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
             const Instant end = resolve_instant(h, "end");
             const FragmentReport f = fragments(h, end, FragmentParams{0.05, false});
             r.main_fragments = f.main_fragments;
@@ -320,7 +339,7 @@ void study_command(const StudyArgs& a) {
     for (const auto& [name, members] : series) {
         std::vector<Curve> curves;
         for (const Row* r : members)
-            if (!r->curve.travel_mm.empty()) curves.push_back(r->curve);
+            if (!r->curve.travel_mm.empty() && broke(*r)) curves.push_back(r->curve);
         if (curves.empty()) continue;
         std::string file = "chart_" + name + ".png";
         for (char& ch : file) if (ch == ' ' || ch == ':' || ch == ',') ch = '_';
@@ -333,7 +352,9 @@ void study_command(const StudyArgs& a) {
     // Weibull per case over the seeds: Jaeger's F/d^2 (criteria.md 5, 6.1).
     json weibull = json::object();
     std::map<std::string, std::vector<double>> peaks_of;
-    for (const Row& r : rows) if (r.peak > 0) peaks_of[r.base].push_back(r.peak);
+    // Only runs whose load dropped give a strength: an escape or a run that reached its travel
+    // cap without a drop is reported as such and kept out of the statistics and findings.
+    for (const Row& r : rows) if (r.peak > 0 && broke(r)) peaks_of[r.base].push_back(r.peak);
     std::map<std::string, std::string> weibull_chart;
     if (a.seeds > 1) {
         for (const auto& [base, peaks] : peaks_of) {
@@ -365,16 +386,18 @@ void study_command(const StudyArgs& a) {
     // Tables: CSV and JSON beside the HTML.
     json table = json::array();
     std::ofstream csv(out / "results.csv");
-    csv << "case,series,walls,contact,seed,peak_load_kN,travel_at_peak_mm,main_fragments,crack_mode,"
-           "broken_tensile,broken_shear,tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
+    csv << "case,series,walls,contact,seed,stop_reason,peak_load_kN,travel_at_peak_mm,"
+           "drift_at_peak_mm,main_fragments,crack_mode,broken_tensile,broken_shear,"
+           "tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
     for (const Row& r : rows) {
         csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
-            << csv_field(r.kind) << "," << r.seed
-            << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.main_fragments << ","
-            << r.mode << "," << r.tensile << "," << r.shear << "," << r.tsoungui_ratio << ","
-            << r.tsoungui << "," << r.sukumaran << "\n";
+            << csv_field(r.kind) << "," << r.seed << "," << r.stop
+            << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
+            << r.main_fragments << "," << csv_field(r.mode) << "," << r.tensile << "," << r.shear
+            << "," << r.tsoungui_ratio << "," << r.tsoungui << "," << r.sukumaran << "\n";
         table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
                          {"walls", r.walls}, {"contact", r.kind}, {"seed", r.seed},
+                         {"stop_reason", r.stop}, {"drift_at_peak_m", r.drift_at_peak},
                          {"peak_load_N", r.peak}, {"travel_at_peak_m", r.travel},
                          {"main_fragments", r.main_fragments}, {"crack_mode", r.mode},
                          {"broken_tensile", r.tensile}, {"broken_shear", r.shear},
@@ -453,20 +476,29 @@ void study_command(const StudyArgs& a) {
     auto cell = [](double v, const char* fmt) { char b[32]; std::snprintf(b, sizeof b, fmt, v); return std::string(b); };
     for (const auto& [name, members] : series) {
         html << "<h2>" << html_escape(name) << "</h2>\n<table><tr><th>case</th><th>walls</th><th>contact</th>"
-                "<th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
+                "<th>how it ended</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
                 "<th>broken tensile / shear</th><th>Tsoungui sigma_t/sigma_c</th><th>Tsoungui</th><th>Sukumaran (unverified)</th></tr>\n";
         for (const Row* r : members) {
             const auto& pk = peaks_of[r->base];
-            std::string peak = cell(r->peak / 1e3, "%.2f");
-            if (a.seeds > 1) peak = cell(mean_of(pk) / 1e3, "%.2f") + " &plusmn; " + cell(sd_of(pk) / 1e3, "%.2f");
+            // A run that did not end in a load drop has no strength to show.
+            std::string peak = broke(*r) ? cell(r->peak / 1e3, "%.2f")
+                                         : "(" + cell(r->peak / 1e3, "%.2f") + ", not a strength)";
+            if (a.seeds > 1 && !pk.empty())
+                peak = cell(mean_of(pk) / 1e3, "%.2f") + " &plusmn; " + cell(sd_of(pk) / 1e3, "%.2f") +
+                       " (" + std::to_string(pk.size()) + " of " + std::to_string(a.seeds) + " seeds broke)";
             html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
-                 << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
+                 << "</td><td>" << html_escape(stop_text(*r)) << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
                  << r->main_fragments << "</td><td>" << html_escape(r->mode) << "</td><td>" << r->tensile << " / "
                  << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td><td>" << r->tsoungui
                  << "</td><td>" << r->sukumaran << "</td></tr>\n";
         }
         html << "</table>\n";
         if (chart_of.count(name)) html << "<img src=\"" << chart_of[name] << "\" alt=\"" << html_escape(name) << "\">\n";
+        std::string left_out;
+        for (const Row* r : members)
+            if (!broke(*r)) left_out += (left_out.empty() ? "" : ", ") + r->name + " (" + stop_text(*r) + ")";
+        if (!left_out.empty())
+            html << "<p>Left out of the chart and the findings: " << html_escape(left_out) << ".</p>\n";
     }
     if (!weibull.empty()) {
         html << "<h2>Weibull statistics (Jaeger F/d^2, median ranks)</h2><table><tr><th>case</th><th>modulus m</th><th>sigma0 (MPa)</th><th>characteristic load (kN)</th></tr>";
@@ -480,7 +512,8 @@ void study_command(const StudyArgs& a) {
     html << "<h2>Crack patterns (peak, end)</h2>\n";
     for (const Row& r : rows)
         if (!r.crack_end.empty())
-            html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode) << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
+            html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode)
+                 << (broke(r) ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_end << "\"></div>\n";
     html << "<p>Criteria: sigma_c = " << cell(grain_strength / 1e6, "%.3f")
          << " MPa (the diametral plate case's 2P/(pi D T); 0 means the 8.4 kN laboratory target was used). Ben-Nun &amp; Einav: not evaluated, formula not yet verified.</p>\n";

@@ -256,7 +256,7 @@ void read_material(Keys& k, CaseSpec& c) {
     k.finish();
 }
 
-LoadingWall read_wall(Keys& k, double grain_radius) {
+LoadingWall read_wall(Keys& k, double grain_radius, double material_friction) {
     LoadingWall w;
     const std::string kind = k.text("kind", "", {"plate", "cylinder", "linear"});
     if (kind.empty()) k.fail(nullptr, "kind", "missing; expected plate | cylinder | linear");
@@ -269,7 +269,12 @@ LoadingWall read_wall(Keys& k, double grain_radius) {
     // radius small against the 1.5 mm balls, so that it touches about one ball across.
     const double fallback = w.kind == ContactKind::Cylinder ? grain_radius : 0.5e-3;
     w.radius = k.number("radius", fallback, 0, 10, true, " [m]");
-    w.friction = k.number("friction", 0.0, 0, 10);
+    w.width = k.number("width", 0.0, 0, 10, false, " [m]");
+    if (w.width > 0 && w.kind != ContactKind::Plate)
+        k.fail(k.get("width"), "width", "only a plate has a width; this wall is a " + kind);
+    // mission.md gives one linear contact model, Table 1's friction included; ball-wall
+    // contacts use it unless a wall sets its own (cross-code cases ran frictionless walls).
+    w.friction = k.number("friction", material_friction, 0, 10);
     k.finish();
     return w;
 }
@@ -326,7 +331,7 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         const std::string prefix = "walls[" + std::to_string(w) + "].";
         if (!n.is_table()) top.fail(&n, "walls", "expected [[walls]] tables, got " + describe(n));
         Keys k(*n.as_table(), path, prefix);
-        c.walls.push_back(read_wall(k, c.packing.diameter / 2));
+        c.walls.push_back(read_wall(k, c.packing.diameter / 2, c.material.contact.friction));
     }
     if (const toml::node* m = top.get("measure")) {
         const toml::array* spheres = m->as_array();
@@ -364,6 +369,8 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.sample_every = k.integer("sample_every", r.sample_every, 1, 1000000);
         r.settle_steps = k.integer("settle_steps", r.settle_steps, 0, 100000000);
         r.reversed_sums = k.text("sum_order", "reversed", {"reversed", "pair"}) == "reversed";
+        r.escape_drift_fraction =
+            k.number("escape_drift_fraction", r.escape_drift_fraction, 0, 1, false);
         k.finish();
     }
     if (const toml::table* t = top.table("output")) {

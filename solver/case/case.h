@@ -22,7 +22,8 @@ struct LoadingWall {
     double angle_deg = 90;  ///< position in the x-y plane, counter-clockwise from +x [deg]
     double speed = 0.01;    ///< toward the grain's centre [m/s]
     double radius = 0;      ///< cylinder or knife-edge radius [m] (plate: unused)
-    double friction = 0;    ///< ball-wall friction coefficient [-]
+    double width = 0;       ///< plate width across the grain's axis [m]; 0 = unbounded
+    double friction = 0.5;  ///< ball-wall friction coefficient [-] (default: material.friction)
 };
 
 struct RunControl {
@@ -34,6 +35,9 @@ struct RunControl {
     double safety_factor = 0.8;       ///< [-]
     long sample_every = 200;          ///< time-series sample interval [steps]
     long settle_steps = 2000;         ///< settling after the vessel is removed [steps]
+    /// The escape guard: before the load drop, a run whose grain centroid has moved more than
+    /// this x the grain diameter in the loading plane stops with stop_reason "escaped" [-].
+    double escape_drift_fraction = 0.02;
     /// Sum each ball's loads from its last pair (SolverParams::reversed_sums; `sum_order =
     /// "pair"` turns it off) in bonding, settling and loading. Packing always sums in pair
     /// order, so the grain is the same either way.

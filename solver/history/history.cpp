@@ -149,6 +149,7 @@ void write_file(const History& h, const std::string& path) {
     w.attr_str(file, "case_text", h.case_text);
     w.attr_str(file, "source", h.source);
     if (!h.sum_order.empty()) w.attr_str(file, "sum_order", h.sum_order);
+    if (!h.stop_reason.empty()) w.attr_str(file, "stop_reason", h.stop_reason);
     {
         Handle g(w.group(file, "material"), H5Gclose);
         write_material(w, g, h);
@@ -183,6 +184,8 @@ void write_file(const History& h, const std::string& path) {
             w.attr_vec(wg, "point", r.point);
             w.attr(wg, "radius", r.radius);
             w.attr_vec(wg, "velocity", r.velocity);
+            w.attr(wg, "friction", r.friction);
+            w.attr(wg, "width", r.width);
         }
     }
     if (!h.measures.empty()) {
@@ -199,10 +202,13 @@ void write_file(const History& h, const std::string& path) {
         Handle g(w.group(file, "series"), H5Gclose);
         const hsize_t t = h.series.size(), nw = h.walls.size();
         std::vector<long long> step;
-        std::vector<double> time, ke, ubf, travel, force, fvec;
+        std::vector<double> time, ke, ubf, travel, force, fvec, drift, rotation;
         std::vector<int> bt, bs;
         for (const SeriesRow& r : h.series) {
             step.push_back(r.step);
+            drift.push_back(r.drift_x);
+            drift.push_back(r.drift_y);
+            rotation.push_back(r.rotation);
             time.push_back(r.time);
             ke.push_back(r.kinetic_energy);
             ubf.push_back(r.unbalanced_ratio);
@@ -223,6 +229,8 @@ void write_file(const History& h, const std::string& path) {
         w.dataset(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw}, travel.data());
         w.dataset(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw}, force.data());
         w.dataset(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3}, fvec.data());
+        w.dataset(g, "grain_drift", H5T_NATIVE_DOUBLE, {t, 2}, drift.data());
+        w.column(g, "grain_rotation", H5T_NATIVE_DOUBLE, rotation);
         if (const hsize_t nm = h.measures.size(); nm > 0) {
             std::vector<double> stress;
             for (const SeriesRow& r : h.series)
@@ -449,9 +457,12 @@ History read_history(const std::string& path) {
     if (!r.has_attr(file, "format") || r.attr_str(file, "format") != "fragkit-history")
         r.fail("an HDF5 file, but not a fragkit history (no format = \"fragkit-history\")");
     const long long version = r.attr_int(file, "format_version");
-    if (version != kHistoryFormatVersion)
+    if (version < kOldestHistoryFormat || version > kHistoryFormatVersion)
         r.fail("history format version " + std::to_string(version) + "; this fragkit reads " +
-               "version " + std::to_string(kHistoryFormatVersion));
+               "versions " + std::to_string(kOldestHistoryFormat) + " to " +
+               std::to_string(kHistoryFormatVersion) +
+               (version > kHistoryFormatVersion ? " (written by a newer fragkit)" : ""));
+    const bool v3 = version >= 3;  // rigid motion, wall friction and width, stop reason
     History h;
     h.path = path;
     h.fragkit_version = r.attr_str(file, "fragkit_version");
@@ -460,6 +471,7 @@ History read_history(const std::string& path) {
     // Added within format 1; files written before it are all fragkit runs.
     if (r.has_attr(file, "source")) h.source = r.attr_str(file, "source");
     if (r.has_attr(file, "sum_order")) h.sum_order = r.attr_str(file, "sum_order");
+    if (r.has_attr(file, "stop_reason")) h.stop_reason = r.attr_str(file, "stop_reason");
     h.seed = static_cast<std::uint64_t>(r.attr_int(file, "seed"));
     h.top_wall = static_cast<int>(r.attr_int(file, "top_wall"));
     {
@@ -516,6 +528,10 @@ History read_history(const std::string& path) {
             w.point = r.attr_vec(wg, "point");
             w.radius = r.attr(wg, "radius");
             w.velocity = r.attr_vec(wg, "velocity");
+            if (v3) {
+                w.friction = r.attr(wg, "friction");
+                w.width = r.attr(wg, "width");
+            }
             h.walls.push_back(w);
         }
         if (h.top_wall < 0 || (nw > 0 && h.top_wall >= static_cast<int>(nw)))
@@ -546,6 +562,10 @@ History read_history(const std::string& path) {
         const auto fvec = r.read<double>(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3});
         const auto stress = nm ? r.read<double>(g, "measure_stress", H5T_NATIVE_DOUBLE, {t, nm, 6})
                                : std::vector<double>{};
+        const auto drift = v3 ? r.read<double>(g, "grain_drift", H5T_NATIVE_DOUBLE, {t, 2})
+                              : std::vector<double>{};
+        const auto rotation = v3 ? r.read<double>(g, "grain_rotation", H5T_NATIVE_DOUBLE, {t})
+                                 : std::vector<double>{};
         for (hsize_t k = 0; k < t; ++k) {
             SeriesRow row;
             row.step = step[k];
@@ -554,6 +574,11 @@ History read_history(const std::string& path) {
             row.unbalanced_ratio = ubf[k];
             row.broken_tensile = bt[k];
             row.broken_shear = bs[k];
+            if (v3) {
+                row.drift_x = drift[2 * k];
+                row.drift_y = drift[2 * k + 1];
+                row.rotation = rotation[k];
+            }
             for (hsize_t w = 0; w < nw; ++w) {
                 row.travel.push_back(travel[k * nw + w]);
                 row.force.push_back(force[k * nw + w]);

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,7 +21,10 @@
 namespace fragkit {
 
 /// 2: checksummed HDF5 metadata (superblock 2+) and an FNV-1a checksum on every dataset.
-inline constexpr int kHistoryFormatVersion = 2;
+/// 3: the grain's rigid motion in the series, each wall's friction and width, the stop reason.
+/// Format 2 files still read: what they lack reads as NaN or empty (docs/history-format.md).
+inline constexpr int kHistoryFormatVersion = 3;
+inline constexpr int kOldestHistoryFormat = 2;
 inline constexpr const char* kFragkitVersion = "0.3.0";  // 0.3: reversed sums the default
 
 /// A history that cannot be read: names the file and what is wrong.
@@ -37,6 +41,9 @@ struct WallRecord {
     Vec3 point{0, 0, 0};   ///< initial point (plate) or axis point (cylinder) [m]
     double radius = 0;     ///< cylinder radius [m]; 0 for a plate
     Vec3 velocity{0, 0, 0};  ///< [m/s]
+    /// Ball-wall friction coefficient [-]; NaN in format 2 files, which did not record it.
+    double friction = std::numeric_limits<double>::quiet_NaN();
+    double width = 0;      ///< plate width [m]; 0 = unbounded
 };
 
 /// A measurement sphere (case key [[measure]]).
@@ -57,6 +64,12 @@ struct SeriesRow {
     int broken_shear = 0;
     double kinetic_energy = 0;       ///< [J]
     double unbalanced_ratio = 0;     ///< [-]
+    /// The grain's rigid motion since loading began (rigid_motion.h): its mass centroid's
+    /// displacement in the loading (x-y) plane [m] and its rotation about the axis [rad].
+    /// NaN in format 2 files.
+    double drift_x = std::numeric_limits<double>::quiet_NaN();
+    double drift_y = std::numeric_limits<double>::quiet_NaN();
+    double rotation = std::numeric_limits<double>::quiet_NaN();
     /// Per measurement sphere: average stress xx, yy, zz, xy, yz, zx, tension positive [Pa].
     std::vector<std::array<double, 6>> stress;
 };
@@ -88,6 +101,9 @@ struct History {
     /// result can be traced to its rounding; empty for imports and for files written by
     /// fragkit 0.2 and earlier (which summed in pair order).
     std::string sum_order;
+    /// How the run ended: load_drop | escaped | max_travel | interrupted | error; empty while
+    /// it runs, for imports, and in format 2 files.
+    std::string stop_reason;
     std::uint64_t seed = 0;
     int top_wall = 0;
     Material material;

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -10,11 +11,15 @@
 
 #include "solver/checkpoint.h"
 #include "solver/neighbors.h"
+#include "solver/rigid_motion.h"
 
 namespace fragkit {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// The escape guard applies until the load first falls below this share of its peak.
+constexpr double kEscapeWatchUntil = 0.5;
 
 double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -32,6 +37,7 @@ WallDef place_wall(const LoadingWall& lw, const Particles& balls, int index) {
              std::to_string(static_cast<int>(std::lround(lw.angle_deg)));
     w.normal = -u;
     w.velocity = -lw.speed * u;
+    w.friction = lw.friction;
     double d = -std::numeric_limits<double>::infinity();
     for (int b = 0; b < balls.size(); ++b) {
         const Vec3 p(balls.x(0, b), balls.x(1, b), 0.0);
@@ -47,6 +53,12 @@ WallDef place_wall(const LoadingWall& lw, const Particles& balls, int index) {
     if (lw.kind == ContactKind::Plate) {
         w.kind = WallKind::Plane;
         w.point = d * u;
+        if (lw.width > 0) {  // a strip of the given width, unbounded along the grain's axis
+            w.kind = WallKind::Rectangle;
+            w.u_axis = Vec3(-u[1], u[0], 0.0);
+            w.half_u = 0.5 * lw.width;
+            w.half_v = std::numeric_limits<double>::infinity();
+        }
     } else {
         w.kind = WallKind::Cylinder;
         w.radius = lw.radius;
@@ -88,8 +100,13 @@ Snapshot take_snapshot(const Simulation& sim, const char* label, int top) {
     return s;
 }
 
-SeriesRow sample(const Simulation& sim, const std::vector<MeasureSphere>& spheres) {
+SeriesRow sample(const Simulation& sim, const std::vector<MeasureSphere>& spheres,
+                 const History& h) {
     SeriesRow r;
+    const RigidMotion rm = rigid_motion(h.x0, sim.balls.x, h.mass);
+    r.drift_x = rm.dx;
+    r.drift_y = rm.dy;
+    r.rotation = rm.rotation;
     r.step = sim.step;
     r.time = sim.time;
     for (const Wall& w : sim.walls) {
@@ -150,6 +167,11 @@ struct LoopState {
     bool have_peak = false;
     double ubf_sum = 0, max_ubf = 0;
     std::int64_t ubf_n = 0;
+    // The escape guard's record: the largest centroid drift while it watched, the drift at
+    // the peak, and whether the load has dropped (after which the pieces of a split grain may
+    // move apart and the guard no longer applies).
+    double max_drift = 0, drift_at_peak = 0;
+    bool dropped = false;
     // History sizes at the checkpoint (the peak snapshot is kept apart until the end).
     std::uint64_t series = 0, events = 0, snapshots = 0;
     std::int64_t next_checkpoint = 0;
@@ -178,7 +200,7 @@ void save_wall_def(StateWriter& w, const WallDef& d) {
     w.pod(d.kind);
     for (const Vec3* v : {&d.point, &d.normal, &d.u_axis, &d.velocity})
         for (int k = 0; k < 3; ++k) w.pod((*v)[k]);
-    w.pod(d.half_u), w.pod(d.half_v), w.pod(d.radius);
+    w.pod(d.half_u), w.pod(d.half_v), w.pod(d.radius), w.pod(d.friction);
 }
 
 WallDef load_wall_def(StateReader& r) {
@@ -188,6 +210,7 @@ WallDef load_wall_def(StateReader& r) {
     for (Vec3* v : {&d.point, &d.normal, &d.u_axis, &d.velocity})
         for (int k = 0; k < 3; ++k) (*v)[k] = r.pod<double>();
     d.half_u = r.pod<double>(), d.half_v = r.pod<double>(), d.radius = r.pod<double>();
+    d.friction = r.pod<double>();
     return d;
 }
 
@@ -271,12 +294,10 @@ RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
     for (std::size_t k = 0; k < c.walls.size(); ++k) {
         WallDef d = place_wall(c.walls[k], sim.balls, static_cast<int>(k));
         st.records.push_back(WallRecord{d.name, to_string(c.walls[k].kind), c.walls[k].angle_deg,
-                                        d.normal, d.point, d.radius, d.velocity});
+                                        d.normal, d.point, d.radius, d.velocity, d.friction,
+                                        c.walls[k].width});
         sim.walls.push_back(Wall{d});
     }
-    // Per-wall friction: each wall may set its own; the solver has one wall law, so a case
-    // with mixed frictions uses the first wall's (all study cases use one value).
-    sim.material.wall_contact.friction = c.walls.front().friction;
     // Steps and times count on from bond installation, so any bond that broke while
     // settling keeps its event; loading starts at the "start" snapshot.
     sim.refresh();
@@ -336,10 +357,8 @@ RunStart resume_from_checkpoint(const CaseSpec& c, const RunOptions& opt,
     for (int b = 0; b < h.balls(); ++b) centres.push_back(h.x0.col(b)), radii.push_back(h.radius[b]);
     // The installed pairs, with zero forces: load_state then sets every array.
     Bonds bonds = make_bonds(h.bond_i, h.bond_j);
-    Material m = c.material;
-    m.wall_contact.friction = c.walls.front().friction;
     st.sim = std::make_unique<Simulation>(Particles::make(centres, radii, c.packing.density),
-                                          std::move(bonds), defs, m, solver_params(c));
+                                          std::move(bonds), defs, c.material, solver_params(c));
     st.sim->load_state(r);
     if (!r.at_end()) r.fail("unread data at the end");
     st.records = h.walls;
@@ -395,11 +414,13 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         }
         const std::uint32_t status =
             settle_status != kStepOk ? std::exchange(settle_status, kStepOk) : sim.advance(c.run.sample_every);
-        SeriesRow row = sample(sim, c.measures);
+        SeriesRow row = sample(sim, c.measures, hist);
         const double load = row.force[top], travel = row.travel[top];
+        const double drift = std::hypot(row.drift_x, row.drift_y);
         if (load > loop.peak) {
             loop.peak = load;
             loop.travel_at_peak = travel;
+            loop.drift_at_peak = drift;
             peak_snapshot = take_snapshot(sim, "peak", top);
             loop.have_peak = true;
         }
@@ -417,10 +438,29 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
             hist.snapshots.push_back(take_snapshot(sim, "interval", top));
             loop.next_snap += c.output.snapshot_every_travel;
         }
+        // The guard watches until the load has fallen to half its peak: before that a grain
+        // that moves as a whole is sliding out, not breaking (frictionless convex walls leave
+        // it in unstable equilibrium sideways, mission.md).
+        if (loop.peak >= c.run.min_peak_load && load < kEscapeWatchUntil * loop.peak) loop.dropped = true;
+        if (!loop.dropped) loop.max_drift = std::max(loop.max_drift, drift);
+        const double drift_limit = c.run.escape_drift_fraction * c.packing.diameter;
         bool done = false;
         if (status != kStepOk) {
             sum.stop_reason = "error";
             sum.error = step_error(status);
+            done = true;
+        } else if (!loop.dropped && drift_limit > 0 && drift > drift_limit) {
+            sum.stop_reason = "escaped";
+            char msg[512];
+            std::snprintf(msg, sizeof msg,
+                          "%s: the grain escaped: its centroid moved %.2f mm in the loading plane "
+                          "(over run.escape_drift_fraction = %.3g x the %.1f mm diameter) at "
+                          "%.3f mm of travel, %.2f kN, with %zu bonds broken; the load is not "
+                          "a strength. Give the walls friction ([[walls]] friction, default "
+                          "material.friction) or support the grain symmetrically",
+                          c.name.c_str(), drift * 1e3, c.run.escape_drift_fraction,
+                          c.packing.diameter * 1e3, travel * 1e3, load / 1e3, sim.events.size());
+            sum.message = msg;
             done = true;
         } else if (loop.peak >= c.run.min_peak_load && load < c.run.stop_load_fraction * loop.peak) {
             sum.stop_reason = "load_drop";
@@ -468,6 +508,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     }
     if (loop.have_peak) hist.snapshots.push_back(peak_snapshot);
     hist.snapshots.push_back(take_snapshot(sim, "end", top));
+    hist.stop_reason = sum.stop_reason;
     writer->flush();
     // A finished run needs no checkpoint; an interrupted one keeps it for --resume.
     if (every > 0 && !sum.interrupted) std::filesystem::remove(opt.checkpoint_path);
@@ -481,6 +522,10 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     sum.dt = sim.dt();
     sum.mean_unbalanced_loading = loop.ubf_n ? loop.ubf_sum / loop.ubf_n : 0;
     sum.max_unbalanced_loading = loop.max_ubf;
+    sum.drift_at_peak = loop.drift_at_peak;
+    sum.max_drift = loop.max_drift;
+    if (!hist.series.empty())
+        sum.final_drift = std::hypot(hist.series.back().drift_x, hist.series.back().drift_y);
     const int peak_row = hist.peak_row();
     for (std::size_t w = 0; w < sim.walls.size(); ++w) {
         WallSummary ws{records[w].name, records[w].kind, records[w].angle_deg, 0, 0};

@@ -46,7 +46,8 @@ struct WallSummary {
 };
 
 struct RunSummary {
-    std::string case_name, stop_reason;  ///< stop: load_drop | max_travel | interrupted | error
+    /// stop: load_drop | escaped | max_travel | interrupted | error
+    std::string case_name, stop_reason;
     std::string sum_order;               ///< [run] sum_order: reversed | pair
     double peak_load = 0, travel_at_peak = 0;
     int broken_tensile = 0, broken_shear = 0, balls = 0, bonds = 0;
@@ -57,6 +58,10 @@ struct RunSummary {
     PackingReport packing;
     bool interrupted = false;
     std::string error;  ///< set when the solver stopped on a problem (stop_reason "error")
+    std::string message;  ///< what an escape means and its remedy (stop_reason "escaped")
+    /// The grain centroid's drift in the loading plane [m]: at the peak, the largest while the
+    /// escape guard watched (until the load fell to half its peak), and at the end.
+    double drift_at_peak = 0, max_drift = 0, final_drift = 0;
 };
 
 /// The grain's balls for a case: a packing made here, or the case's packing file, put in

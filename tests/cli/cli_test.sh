@@ -64,7 +64,7 @@ check "criteria --json"
 $PY - "$T/out/run.h5" <<'PY'
 import h5py, sys
 f = h5py.File(sys.argv[1], "r")
-assert f.attrs["format"] == b"fragkit-history" and f.attrs["format_version"] == 2
+assert f.attrs["format"] == b"fragkit-history" and f.attrs["format_version"] == 3
 n = f["balls/radius"].shape[0]
 assert f["balls/x0"].shape == (n, 3) and f["series/wall_force"].shape[1] == 2
 labels = [f["snapshots"][k].attrs["label"] for k in f["snapshots"]]

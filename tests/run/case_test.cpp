@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -129,6 +130,28 @@ TEST(CaseFile, ContactKindDefaultsFollowTheMission) {
     EXPECT_DOUBLE_EQ(c.walls[1].radius, 0.5e-3); // knife edge
 }
 
+TEST(CaseFile, WallsTakeTheContactModelsFrictionUnlessTheySetTheirOwn) {
+    // mission.md: one linear contact model, Table 1's friction included, for walls too.
+    const CaseSpec c = parse_case(std::string("[material]\nfriction = 0.4\n") + kWalls +
+                                      "friction = 0.1\n",  // the second wall's own
+                                  "c.toml");
+    EXPECT_DOUBLE_EQ(c.walls[0].friction, 0.4);
+    EXPECT_DOUBLE_EQ(c.walls[1].friction, 0.1);
+    EXPECT_DOUBLE_EQ(parse_case(kWalls, "c.toml").walls[0].friction, 0.5);  // Table 1
+    EXPECT_DOUBLE_EQ(parse_case(kWalls, "c.toml").walls[0].width, 0.0);     // unbounded
+    const std::string e = error_of(std::string(kWalls) + "friction = -1\n");
+    EXPECT_NE(e.find("walls[1].friction"), std::string::npos) << e;
+    // Only a plate has a width.
+    const std::string w = error_of(
+        "[[walls]]\nkind = \"linear\"\nangle_deg = 90\nwidth = 0.01\n");
+    EXPECT_NE(w.find("case.toml:4:9: key 'walls[0].width': only a plate has a width"),
+              std::string::npos) << w;
+    EXPECT_DOUBLE_EQ(parse_case(std::string(kWalls) + "width = 0.04\n", "c.toml").walls[1].width, 0.04);
+    EXPECT_DOUBLE_EQ(parse_case(std::string(kWalls) + "[run]\nescape_drift_fraction = 0\n", "c.toml")
+                         .run.escape_drift_fraction, 0.0);
+    EXPECT_DOUBLE_EQ(parse_case(kWalls, "c.toml").run.escape_drift_fraction, 0.02);
+}
+
 }  // namespace
 }  // namespace fragkit
 
@@ -223,7 +246,7 @@ TEST(CaseFile, EveryShippedCaseParses) {
         {"four90_linear", {"linear", {0, 90, 180, 270}}},
         {"eight_plate", {"plate", {0, 45, 90, 135, 180, 225, 270, 315}}},
     };
-    int parsed = 0;
+    int parsed = 0, study_cases = 0;
     for (const auto& entry : fs::recursive_directory_iterator(FRAGKIT_SOURCE_DIR "/cases")) {
         if (entry.path().extension() != ".toml") continue;
         const CaseSpec c = read_case(entry.path().string());
@@ -237,9 +260,39 @@ TEST(CaseFile, EveryShippedCaseParses) {
             EXPECT_EQ(to_string(c.walls[w].kind), it->second.first) << c.name;
             EXPECT_EQ(c.walls[w].angle_deg, it->second.second[w]) << c.name;
             EXPECT_EQ(c.walls[w].speed, 0.01) << c.name;  // the study's speed
+            EXPECT_EQ(c.walls[w].friction, 0.5) << c.name;  // Table 1's, walls included
         }
+        ++study_cases;
     }
-    EXPECT_GE(parsed, 15);
+    EXPECT_EQ(study_cases, 14);
+    // The cross-code cases of cases/peer/yade: the study's configurations (no three-contact
+    // linear ones) as YADE ran them (yade_study.md).
+    int peer = 0;
+    for (const auto& entry : fs::directory_iterator(FRAGKIT_SOURCE_DIR "/cases/peer/yade")) {
+        const CaseSpec c = read_case(entry.path().string());
+        const auto it = study.find(c.name);
+        ASSERT_NE(it, study.end()) << c.name;
+        EXPECT_EQ(c.material.bond.radius_multiplier, 1.7);
+        EXPECT_NEAR(std::tan(c.material.bond.friction_angle), 0.5, 1e-5);
+        EXPECT_EQ(c.run.stop_load_fraction, 0.3);
+        EXPECT_EQ(c.run.max_travel, 0.003);
+        ASSERT_EQ(c.walls.size(), it->second.second.size()) << c.name;
+        for (std::size_t w = 0; w < c.walls.size(); ++w) {
+            EXPECT_EQ(to_string(c.walls[w].kind), it->second.first) << c.name;
+            EXPECT_EQ(c.walls[w].angle_deg, it->second.second[w]) << c.name;
+            EXPECT_EQ(c.walls[w].speed, 0.05) << c.name;
+            EXPECT_EQ(c.walls[w].friction, 0.0) << c.name;
+            const double size = c.walls[w].kind == ContactKind::Plate ? c.walls[w].width
+                                                                      : c.walls[w].radius;
+            const double expect = c.walls[w].kind == ContactKind::Plate      ? 0.04
+                                  : c.walls[w].kind == ContactKind::Cylinder ? 0.03
+                                                                             : 0.001;
+            EXPECT_EQ(size, expect) << c.name;
+        }
+        ++peer;
+    }
+    EXPECT_EQ(peer, 10);
+    EXPECT_GE(parsed, 25);
 }
 
 }  // namespace

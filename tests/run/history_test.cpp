@@ -27,8 +27,10 @@ History planted_history() {
     h.material.bond.radius_multiplier = 1.6;
     h.installation_gap = 2e-6;
     h.damping = 0.7;
-    h.walls = {{"top", "plate", 90, Vec3(0, -1, 0), Vec3(0, 0.03, 0), 0, Vec3(0, -0.01, 0)},
-               {"bottom", "cylinder", 270, Vec3(0, 1, 0), Vec3(0, -0.06, 0), 0.03, Vec3(0, 0.01, 0)}};
+    h.stop_reason = "escaped";
+    h.walls = {{"top", "plate", 90, Vec3(0, -1, 0), Vec3(0, 0.03, 0), 0, Vec3(0, -0.01, 0), 0.5, 0.04},
+               {"bottom", "cylinder", 270, Vec3(0, 1, 0), Vec3(0, -0.06, 0), 0.03, Vec3(0, 0.01, 0),
+                0.0, 0}};
     const int n = 5;
     h.radius = Eigen::VectorXd::Constant(n, 1.5e-3);
     h.mass = Eigen::VectorXd::Constant(n, 3.39e-5);
@@ -46,6 +48,9 @@ History planted_history() {
         r.broken_shear = k / 2;
         r.kinetic_energy = 1e-6 * k;
         r.unbalanced_ratio = 1e-3;
+        r.drift_x = 1e-4 * k;
+        r.drift_y = -2e-4 * k;
+        r.rotation = 0.01 * k;
         h.series.push_back(r);
     }
     h.events.push_back({150, 1.5e-4, 1, 1, 2, BondState::BrokenTensile, Vec3(1, 2, 3),
@@ -84,6 +89,13 @@ TEST(History, RoundTripKeepsEverything) {
     EXPECT_EQ(r.walls[1].kind, "cylinder");
     EXPECT_EQ(r.walls[1].radius, 0.03);
     EXPECT_EQ(r.walls[0].velocity, h.walls[0].velocity);
+    EXPECT_EQ(r.walls[0].friction, 0.5);
+    EXPECT_EQ(r.walls[0].width, 0.04);
+    EXPECT_EQ(r.walls[1].friction, 0.0);
+    EXPECT_EQ(r.stop_reason, "escaped");
+    EXPECT_EQ(r.series[3].drift_x, h.series[3].drift_x);  // bitwise
+    EXPECT_EQ(r.series[3].drift_y, h.series[3].drift_y);
+    EXPECT_EQ(r.series[3].rotation, h.series[3].rotation);
     EXPECT_EQ(r.x0, h.x0);  // bitwise
     EXPECT_EQ(r.radius, h.radius);
     EXPECT_EQ(r.bond_j, h.bond_j);
@@ -142,12 +154,51 @@ TEST(History, WrongFormatVersionAndForeignHdf5) {
         H5Aclose(a);
         H5Fclose(f);
     }
-    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads version 2"),
+    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads versions 2 to 3 (written by a newer fragkit)"),
               std::string::npos)
         << read_error(path);
     const std::string foreign = temp_path("foreign.h5");
     H5Fclose(H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     EXPECT_NE(read_error(foreign).find("not a fragkit history"), std::string::npos);
+}
+
+TEST(History, FormatTwoFilesReadWithoutTheirMissingRecords) {
+    // A format-2 file: no rigid motion, no wall friction or width, no stop reason. Made here
+    // from a format-3 file by removing what format 3 added.
+    const std::string path = temp_path("format2.h5");
+    write_history(planted_history(), path);
+    {
+        const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+        const long long v = 2;
+        H5Awrite(a, H5T_NATIVE_LLONG, &v);
+        H5Aclose(a);
+        H5Adelete(f, "stop_reason");
+        H5Ldelete(f, "series/grain_drift", H5P_DEFAULT);
+        H5Ldelete(f, "series/grain_rotation", H5P_DEFAULT);
+        for (const char* w : {"walls/0", "walls/1"}) {
+            H5Adelete_by_name(f, w, "friction", H5P_DEFAULT);
+            H5Adelete_by_name(f, w, "width", H5P_DEFAULT);
+        }
+        H5Fclose(f);
+    }
+    const History r = read_history(path);
+    EXPECT_EQ(r.stop_reason, "");
+    EXPECT_TRUE(std::isnan(r.walls[0].friction));
+    EXPECT_EQ(r.walls[0].width, 0.0);
+    ASSERT_EQ(r.series.size(), 4u);
+    EXPECT_TRUE(std::isnan(r.series[3].drift_x));
+    EXPECT_TRUE(std::isnan(r.series[3].rotation));
+    EXPECT_EQ(r.series[3].force, planted_history().series[3].force);  // the rest as written
+    // A format-3 file without them is incomplete, and says what is missing.
+    write_history(planted_history(), path);
+    {
+        const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        H5Ldelete(f, "series/grain_drift", H5P_DEFAULT);
+        H5Fclose(f);
+    }
+    EXPECT_NE(read_error(path).find("missing dataset 'grain_drift'"), std::string::npos)
+        << read_error(path);
 }
 
 TEST(History, AFlippedBitInTheDataIsReportedNotRead) {
@@ -174,7 +225,7 @@ TEST(History, FormatOneAndForeignLayoutsAreRefusedBeforeParsing) {
     H5Fclose(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
     const std::string e = read_error(path);
     EXPECT_NE(e.find("an HDF5 file without metadata checksums (superblock version 0): not a fragkit "
-                     "history of format 2"),
+                     "history of format 3"),
               std::string::npos)
         << e;
 }

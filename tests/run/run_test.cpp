@@ -311,3 +311,82 @@ TEST(Run, RotationKeyTurnsThePackingAboutTheAxis) {
 
 }  // namespace
 }  // namespace fragkit
+
+#include "solver/rigid_motion.h"
+
+namespace fragkit {
+namespace {
+
+// The small grain between two walls of one kind and friction, at 90 and `bottom` deg.
+std::string two_walls(const char* kind, double friction, double bottom) {
+    std::string s = test::small_case_text(0.01, 0.0015);
+    s = s.substr(0, s.find("[[walls]]"));
+    for (double a : {90.0, bottom})
+        s += std::string("[[walls]]\nkind = \"") + kind + "\"\nangle_deg = " + std::to_string(a) +
+             "\nspeed = 0.01\nfriction = " + std::to_string(friction) + "\n";
+    return s + "[run]\nstop_load_fraction = 0.5\nmax_travel = 0.0015\nsettle_steps = 500\n";
+}
+
+RunSummary run_text(const std::string& text, const std::string& name) {
+    const CaseSpec c = parse_case(text, name + ".toml");
+    RunOptions opt;
+    opt.history_path = temp_path(name + ".h5");
+    return run_case(c, opt);
+}
+
+TEST(RigidMotion, RecoversAPlantedTranslationAndRotation) {
+    Eigen::Matrix3Xd x0(3, 4), x(3, 4);
+    x0 << 1, -1, 0, 0,  //
+        0, 0, 2, -2,    //
+        0.1, 0.2, 0.3, 0.4;
+    const Eigen::VectorXd m = Eigen::Vector4d(1, 1, 2, 2);
+    const double th = 0.3;
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(th, Vec3::UnitZ()).toRotationMatrix();
+    for (int b = 0; b < 4; ++b) x.col(b) = rot * x0.col(b) + Vec3(1e-3, -2e-3, 5e-3);
+    const RigidMotion r = rigid_motion(x0, x, m);
+    EXPECT_NEAR(r.dx, 1e-3, 1e-15);
+    EXPECT_NEAR(r.dy, -2e-3, 1e-15);
+    EXPECT_NEAR(r.rotation, th, 1e-14);
+    EXPECT_NEAR(r.drift(), std::sqrt(5e-6), 1e-15);
+}
+
+TEST(EscapeGuard, FrictionlessCylindersOffTheDiameterLetTheGrainEscapeAndAreStopped) {
+    // Two frictionless convex walls 2 deg off a diameter push the grain sideways; the guard
+    // stops the run once its centroid has moved 2% of the 20 mm diameter (0.4 mm), well
+    // before the travel cap, and the history says so. (Measured: at 14 N, no bond broken;
+    // on the exact diameter the same grain escapes too, at 31 N: the equilibrium is unstable.)
+    const RunSummary s = run_text(two_walls("cylinder", 0.0, 272), "escape_cyl0");
+    EXPECT_EQ(s.stop_reason, "escaped");
+    EXPECT_NE(s.message.find("escaped"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("friction"), std::string::npos) << s.message;
+    EXPECT_GT(s.max_drift, 0.02 * 0.02);
+    const History h = read_history(temp_path("escape_cyl0.h5"));
+    EXPECT_EQ(h.stop_reason, "escaped");
+    const SeriesRow& last = h.series.back();
+    EXPECT_GT(std::hypot(last.drift_x, last.drift_y), 0.02 * 0.02);
+    EXPECT_LT(last.travel[h.top_wall], 0.0015);
+    // The series' drift is the rigid motion of the end snapshot.
+    const RigidMotion rm = rigid_motion(h.x0, h.snapshot("end")->x, h.mass);
+    EXPECT_DOUBLE_EQ(rm.dx, last.drift_x);
+    EXPECT_DOUBLE_EQ(rm.rotation, last.rotation);
+    EXPECT_DOUBLE_EQ(h.walls[0].friction, 0.0);
+}
+
+TEST(EscapeGuard, TheSameCylindersWithFrictionHoldTheGrain) {
+    // mu = 0.5 holds the lateral push of tan(2 deg) = 0.035 of the normal force; the grain
+    // breaks (measured: 90 N, drift 0.04 mm). At 5 deg off it rolls out even so.
+    const RunSummary s = run_text(two_walls("cylinder", 0.5, 272), "escape_cyl5");
+    EXPECT_EQ(s.stop_reason, "load_drop") << s.message;
+    EXPECT_LT(s.max_drift, 0.01 * 0.02);
+    EXPECT_DOUBLE_EQ(read_history(temp_path("escape_cyl5.h5")).walls[1].friction, 0.5);
+}
+
+TEST(EscapeGuard, FrictionlessPlatesOnADiameterDoNotLetTheGrainEscape) {
+    // A flat plate pushes along its own normal wherever the grain touches it: no sideways push.
+    const RunSummary s = run_text(two_walls("plate", 0.0, 270), "escape_plate0");
+    EXPECT_EQ(s.stop_reason, "load_drop") << s.message;
+    EXPECT_LT(s.max_drift, 0.01 * 0.02);
+}
+
+}  // namespace
+}  // namespace fragkit

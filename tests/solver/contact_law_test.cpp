@@ -135,5 +135,34 @@ TEST(Wall, TravelAndNormalForceFollowTheWallNormal) {
     EXPECT_EQ(sim.walls[0].normal_force(), 0.0);  // the ball is far away
 }
 
+TEST(Wall, EachWallSlipsAtItsOwnFriction) {
+    // A fixed ball pressed by two plates, below and above, each sliding along x: once the
+    // shear springs have loaded up, each contact slides at its own wall's Coulomb limit,
+    // |Fs| = mu_wall Fn (physics.md, linear contact), whatever the other wall's mu.
+    WallDef below = plate_below();
+    below.point = Vec3(0, -(kR - 1e-6), 0);
+    below.velocity = Vec3(0.01, 0, 0);
+    below.friction = 0.2;
+    WallDef above = below;
+    above.point = Vec3(0, kR - 2e-6, 0);
+    above.normal = Vec3(0, -1, 0);
+    above.friction = 0.6;
+    Particles p = Particles::make({Vec3::Zero()}, {kR}, test::kDensity);
+    p.fix(0);
+    Material m;
+    m.wall_contact.friction = 0.9;  // the wall law's own value is not what a wall slips at
+    Simulation sim(std::move(p), Bonds{}, {below, above}, m, test::fixed_dt(1e-7));
+    ASSERT_EQ(sim.advance(2000), kStepOk);  // 2 um of sliding, far past the elastic shear
+    for (int w = 0; w < 2; ++w) {
+        const Wall& wall = sim.walls[w];
+        const double fn = wall.normal_force();
+        const double fs = (wall.force - fn * wall.def.normal).norm();
+        ASSERT_GT(fn, 0.0);
+        EXPECT_NEAR(fs, wall.def.friction * fn, 1e-9 * fn) << wall.def.friction;
+    }
+    EXPECT_NEAR(sim.walls[1].normal_force(), 2 * sim.walls[0].normal_force(),
+                1e-9 * sim.walls[1].normal_force());  // twice the overlap
+}
+
 }  // namespace
 }  // namespace fragkit
