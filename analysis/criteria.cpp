@@ -1,5 +1,7 @@
 #include "criteria.h"
 
+#include "analysis/fragments.h"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -11,7 +13,8 @@ double brazilian_stress(double load, double diameter, double length) {
 }
 
 double hondros_factor(double a) {
-    if (a < 1e-8) return 1.0 - 2.0 * a * a / 3.0;  // series: sin 2a = 2a - (2a)^3/6 + ...
+    // sin 2a = 2a - (2a)^3/6 + (2a)^5/120 - ..., so (sin 2a - a)/a = 1 - 4a^2/3 + 4a^4/15 - ...
+    if (a < kHondrosSeriesBelow) return 1.0 - 4.0 * a * a / 3.0;
     return (std::sin(2 * a) - a) / a;
 }
 
@@ -91,6 +94,29 @@ WeibullFit weibull_fit(std::vector<double> stresses, bool median_rank) {
 double characteristic_stress(double force, double d) { return force / (d * d); }
 double hiramatsu_oka(double force, double d) { return 2.8 * force / (kPi * d * d); }
 
+RunOutcome run_outcome(const History& h) {
+    RunOutcome o;
+    o.stop_reason = h.stop_reason;
+    if (o.stop_reason.empty() && !h.series.empty()) {
+        // Format 2 recorded no stop reason: a last load under half the peak is a drop (every
+        // stop_load_fraction the shipped cases used is at most 0.5), else the travel cap.
+        const double peak = h.series[h.peak_row()].force[h.top_wall];
+        o.stop_reason = h.series.back().force[h.top_wall] < 0.5 * peak ? "load_drop" : "max_travel";
+        o.inferred = true;
+    }
+    o.broke = o.stop_reason == "load_drop";
+    if (h.snapshot("end"))
+        o.main_fragments = fragments(h, resolve_instant(h, "end"), FragmentParams{0.05, false}).main_fragments;
+    const std::string frags = std::to_string(o.main_fragments) + " main fragment" +
+                              (o.main_fragments == 1 ? "" : "s") + " at the end";
+    if (o.broke) o.text = "broke: the load dropped after the peak; " + frags;
+    else if (o.stop_reason == "escaped") o.text = "did not break: the grain escaped from between the walls";
+    else if (o.stop_reason == "max_travel") o.text = "did not break: the travel cap came before any load drop; " + frags;
+    else o.text = "did not break: the run stopped (" + o.stop_reason + ") before any load drop";
+    if (o.inferred) o.text += " (inferred from the load series: this history records no stop reason)";
+    return o;
+}
+
 CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     CriteriaReport r;
     if (!h.from_run())
@@ -118,8 +144,9 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     const Vec3 centroid = peak->x.rowwise().mean();  // unweighted: the balls are equal (0.3)
 
     // Per wall: resultant, normal force and the contact half-angle alpha_k (1.3): the largest
-    // distance of a load-carrying contact from the load line is w/2, alpha = asin(w / D).
+    // distance of a load-carrying contact from the wall's load line is w/2, alpha = asin(w / D).
     std::vector<Vec3> points, forces;
+    r.outcome = run_outcome(h);
     for (std::size_t w = 0; w < h.walls.size(); ++w) {
         WallAtPeak wp;
         wp.name = h.walls[w].name;
@@ -127,6 +154,9 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
         wp.angle_deg = h.walls[w].angle_deg;
         const Vec3 inward = h.walls[w].normal;  // from the wall toward the grain
         const Vec3 tangent(-inward.y(), inward.x(), 0);
+        // The load line passes through the wall's point at the peak (a plate's centre line, a
+        // cylinder's axis) along its normal.
+        const Vec3 line_point = peak->wall_points.col(static_cast<Eigen::Index>(w));
         double half = 0;
         for (std::size_t k = 0; k < peak->contact_ball.size(); ++k) {
             if (peak->contact_wall[k] != static_cast<int>(w)) continue;
@@ -135,7 +165,7 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
             ++wp.contacts;
             points.push_back(peak->contact_point.col(k));
             forces.push_back(f);
-            half = std::max(half, std::abs((peak->contact_point.col(k) - centroid).dot(tangent)));
+            half = std::max(half, std::abs((peak->contact_point.col(k) - line_point).dot(tangent)));
         }
         wp.normal_force = wp.force.dot(inward);
         wp.half_angle = std::asin(std::min(1.0, 2 * half / r.diameter));
@@ -163,48 +193,74 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     if (p.grain_strength > 0) {
         r.grain_strength = p.grain_strength;
         r.grain_strength_source = "given";
-    } else if (r.coordination == 2) {
+    } else if (r.coordination == 2 && r.outcome.broke) {
         r.grain_strength = brazil;
         r.grain_strength_source = "this run (diametral): 2P/(pi D T) at its peak";
+        r.strength_from_this_run = true;
     } else {
         r.grain_strength = brazilian_stress(8400.0, 0.06, 0.06);
         r.grain_strength_source = "laboratory Brazilian target, 8.4 kN on the 60 x 60 mm grain";
     }
     const double sc = r.grain_strength;
-    auto verdict_for = [&](double predicted) {
-        return std::abs(predicted - r.peak_load) <= p.agree_within * r.peak_load ? "agrees" : "disagrees";
+    char basis[256];
+    std::snprintf(basis, sizeof basis, "sigma_c = %.4g MPa (%s)", sc / 1e6, r.grain_strength_source.c_str());
+    // A predicted failure load is set against what happened: scored only where the grain broke.
+    auto score = [&](CriterionRow& row) {
+        row.basis = basis;
+        if (!r.outcome.broke) {
+            row.verdict = "not scored";
+            row.note += (row.note.empty() ? "" : "; ") + std::string("the grain did not break (") +
+                        r.outcome.stop_reason + "): no failure load to compare with";
+            return;
+        }
+        row.verdict = std::abs(*row.predicted_load - r.peak_load) <= p.agree_within * r.peak_load
+                          ? "agrees" : "disagrees";
     };
     const int top = h.top_wall;
     {
         CriterionRow row{"Brazilian 2P/(pi D T)", "CONFIRMED", brazil, "Pa", {}, "mode I", "n/a",
-                         "indirect tensile strength of the grain at the observed peak"};
-        if (r.coordination == 2) row.predicted_load = sc * prt;
-        if (row.predicted_load) row.verdict = verdict_for(*row.predicted_load);
+                         "", "indirect tensile strength of the grain at the observed peak"};
+        if (r.strength_from_this_run) {
+            // sigma_c is this very number: a prediction from it equals the peak by construction.
+            row.verdict = "reference";
+            row.note = "sigma_c for the other rows comes from this row: no verdict";
+        } else if (r.coordination == 2) {
+            row.predicted_load = sc * prt;
+            score(row);
+        }
         r.rows.push_back(row);
         const double kh = hondros_factor(r.walls[top].half_angle);
         CriterionRow hond{"Brazilian with Hondros k_H", "DERIVED", kh * brazil, "Pa", {}, "mode I", "n/a",
-                          "k_H = " + std::to_string(kh) + " at alpha = " +
+                          "", "k_H = " + std::to_string(kh) + " at alpha = " +
                               std::to_string(r.walls[top].half_angle * 180 / kPi) + " deg"};
         r.rows.push_back(hond);
     }
     {
         const TsounguiResult& t = r.tsoungui;
-        CriterionRow row{"Tsoungui et al. (1999) mode I", "DERIVED", t.sigma_t, "Pa", {}, "mode I", "", ""};
+        CriterionRow row{"Tsoungui et al. (1999) mode I", "DERIVED", t.sigma_t, "Pa", {}, "mode I", "", "", ""};
         if (t.sigma_t > 0) {
             // sigma_t is linear in the load for a fixed force pattern.
             row.predicted_load = r.peak_load * sc / t.sigma_t;
-            row.verdict = verdict_for(*row.predicted_load);
             row.note = "sigma_t / sigma_c = " + std::to_string(t.sigma_t / sc);
+            score(row);
         } else {
+            // No failure predicted: right if the grain held, wrong if it broke.
             row.predicted_mode = "no failure";
-            row.verdict = "disagrees";
-            row.note = "sigma_t <= 0: the criterion predicts no mode I failure for this force "
-                       "pattern (the grain did fail)";
+            row.basis = basis;
+            row.note = "sigma_t <= 0: the criterion predicts no mode I failure for this force pattern";
+            if (r.outcome.broke) {
+                row.verdict = "disagrees";
+                row.note += "; the grain broke (" + r.outcome.text + ")";
+            } else {
+                row.verdict = "not scored";
+                row.note += "; the grain did not break (" + r.outcome.stop_reason +
+                            "), but not because of its strength";
+            }
         }
         r.rows.push_back(row);
     }
     r.rows.push_back({"Ben-Nun & Einav (2010) mode II", "not evaluated", 0, "", {}, "mode II", "n/a",
-                      "formula not yet verified (criteria.md 3.2)"});
+                      "", "formula not yet verified (criteria.md 3.2)"});
     {
         const WallAtPeak& tw = r.walls[top];
         const WallRecord& rec = h.walls[top];
@@ -216,12 +272,12 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
         const SukumaranResult s = sukumaran(r.diameter, sigma_char, d_over_d, r.coordination, f_w,
                                             p.sukumaran_sign);
         CriterionRow row{"Sukumaran et al. F_crit", "UNCONFIRMED", s.f_crit * r.length, "N", {}, "", "",
-                         "unverified form; f_D = " + std::to_string(s.f_d) +
+                         "", "unverified form; f_D = " + std::to_string(s.f_d) +
                              ", f_CN = " + std::to_string(s.f_cn) + ", C = " +
                              std::to_string(r.coordination) + ", wall " + tw.kind};
         if (std::isfinite(s.f_crit) && s.f_crit > 0) {
             row.predicted_load = s.f_crit * r.length;
-            row.verdict = verdict_for(*row.predicted_load);
+            score(row);
         } else {
             row.predicted_mode = "no finite crushing force";
             row.verdict = "n/a";
@@ -229,9 +285,9 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
         r.rows.push_back(row);
     }
     r.rows.push_back({"Jaeger F/d^2", "CONFIRMED", characteristic_stress(r.peak_load, r.diameter),
-                      "Pa", {}, "", "n/a", "characteristic stress (for Weibull statistics)"});
+                      "Pa", {}, "", "n/a", "", "characteristic stress (for Weibull statistics)"});
     r.rows.push_back({"Hiramatsu & Oka 2.8F/(pi d^2)", "UNCONFIRMED",
-                      hiramatsu_oka(r.peak_load, r.diameter), "Pa", {}, "", "n/a",
+                      hiramatsu_oka(r.peak_load, r.diameter), "Pa", {}, "", "n/a", "",
                       "for point loads on spheres; a comparison number only"});
     return r;
 }

@@ -16,6 +16,9 @@ namespace fragkit {
 double brazilian_stress(double load, double diameter, double length);
 /// 1.3 (DERIVED): Hondros factor k_H = (sin 2a - a) / a for a contact half-angle a [rad].
 double hondros_factor(double half_angle);
+/// Below this half-angle hondros_factor uses its series 1 - 4a^2/3 (the next term, 4a^4/15,
+/// is under 3e-17 there), which is exact at a = 0 where the closed form divides by zero.
+inline constexpr double kHondrosSeriesBelow = 1e-4;
 /// 1.4 (UNCONFIRMED): Wang et al. (2004) flattened-disc factor, as commonly quoted.
 double wang_factor(double half_angle);
 
@@ -61,9 +64,23 @@ struct WallAtPeak {
     double angle_deg = 0;
     Vec3 force{0, 0, 0};     ///< resultant on the grain [N]
     double normal_force = 0; ///< compression + [N]
-    double half_angle = 0;   ///< contact half-angle alpha_k [rad]
+    /// Contact half-angle alpha_k [rad]: asin(w / D), w/2 the largest distance of one of the
+    /// wall's contacts from its load line (through the wall's point at the peak, along its
+    /// normal), in the wall's own frame, so a grain that has moved does not bias it (1.3).
+    double half_angle = 0;
     int contacts = 0;
 };
+
+/// How the run ended, which decides whether a criterion can be scored against it: only a
+/// grain that broke (its load dropped after the peak) has a failure load to compare with.
+struct RunOutcome {
+    std::string stop_reason;  ///< the history's; for format 2 files inferred from the series
+    bool inferred = false;    ///< stop_reason was inferred (a format 2 file)
+    bool broke = false;       ///< the load dropped after the peak: the grain failed
+    int main_fragments = 0;   ///< at the end, >= 5% of the mass each
+    std::string text;         ///< one line for a reader
+};
+RunOutcome run_outcome(const History& h);
 
 struct CriterionRow {
     std::string criterion, status;  ///< status: CONFIRMED | DERIVED | UNCONFIRMED | not evaluated
@@ -71,7 +88,11 @@ struct CriterionRow {
     std::string value_unit;
     std::optional<double> predicted_load;  ///< failure load it predicts [N], if any
     std::string predicted_mode;
-    std::string verdict;            ///< agrees | disagrees | n/a
+    /// agrees | disagrees (a prediction set against the run's outcome), reference (the row
+    /// that supplied sigma_c: it equals the observation by construction), not scored (the grain
+    /// did not break), n/a (no prediction)
+    std::string verdict;
+    std::string basis;  ///< the strength it used and where from, for rows with a prediction
     std::string note;
 };
 
@@ -84,6 +105,8 @@ struct CriteriaReport {
     TsounguiResult tsoungui;
     double grain_strength = 0;  ///< sigma_c used [Pa]
     std::string grain_strength_source;
+    bool strength_from_this_run = false;  ///< sigma_c is this run's own 2P/(pi D T)
+    RunOutcome outcome;
     std::string observed_mode;  ///< mode I (tensile) or mode II (shear) by broken bonds to peak
     double tensile_share = 0;
     std::vector<CriterionRow> rows;

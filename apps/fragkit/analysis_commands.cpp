@@ -170,6 +170,7 @@ json criteria_json(const CriteriaReport& r) {
                         {"predicted_load_N", c.predicted_load ? json(*c.predicted_load) : json(nullptr)},
                         {"predicted_mode", c.predicted_mode},
                         {"verdict", c.verdict},
+                        {"basis", c.basis},
                         {"note", c.note}});
     const TsounguiResult& t = r.tsoungui;
     return {{"peak_load_N", r.peak_load},
@@ -184,6 +185,12 @@ json criteria_json(const CriteriaReport& r) {
             {"tsoungui_sigma_t_Pa", t.sigma_t},
             {"grain_strength_Pa", r.grain_strength},
             {"grain_strength_source", r.grain_strength_source},
+            {"grain_strength_from_this_run", r.strength_from_this_run},
+            {"outcome", {{"stop_reason", r.outcome.stop_reason},
+                         {"stop_reason_inferred", r.outcome.inferred},
+                         {"broke", r.outcome.broke},
+                         {"main_fragments_end", r.outcome.main_fragments},
+                         {"text", r.outcome.text}}},
             {"observed_mode", r.observed_mode},
             {"tensile_share_to_peak", r.tensile_share},
             {"criteria", rows}};
@@ -203,8 +210,10 @@ void criteria_command(const Args& a) {
         std::printf("%s: peak %.4g kN at step %ld; C = %d; observed %s (%.0f%% tensile)\n",
                     h.case_name.c_str(), r.peak_load / 1e3, r.peak_step, r.coordination,
                     r.observed_mode.c_str(), 100 * r.tensile_share);
-        std::printf("  grain strength sigma_c = %.4g MPa (%s)\n", r.grain_strength / 1e6,
-                    r.grain_strength_source.c_str());
+        std::printf("  outcome: %s\n", r.outcome.text.c_str());
+        std::printf("  grain strength sigma_c = %.4g MPa (%s)%s\n", r.grain_strength / 1e6,
+                    r.grain_strength_source.c_str(),
+                    r.strength_from_this_run ? "; the Brazilian row is the reference" : "");
         std::printf("  %-34s %-13s %13s %14s  %-10s %s\n", "criterion", "status", "value",
                     "predicted [kN]", "verdict", "note");
         for (const CriterionRow& c : r.rows) {

@@ -95,6 +95,7 @@ struct Row {
     double peak = 0, travel = 0;
     std::string stop;         ///< how the run ended (History::stop_reason)
     double drift_at_peak = 0; ///< grain centroid drift at the peak [m]
+    double max_drift = 0;     ///< the largest before the load first fell to half its peak [m]
     int main_fragments = 0, tensile = 0, shear = 0;
     std::string mode, tsoungui, sukumaran;
     double tsoungui_ratio = 0;
@@ -293,6 +294,12 @@ void study_command(const StudyArgs& a) {
             r.travel = h.series[pr].travel[h.top_wall];
             r.stop = h.stop_reason.empty() ? "not recorded" : h.stop_reason;
             r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
+            double running_peak = 0;
+            for (const SeriesRow& row : h.series) {
+                running_peak = std::max(running_peak, row.force[h.top_wall]);
+                if (row.force[h.top_wall] < 0.5 * running_peak) break;
+                r.max_drift = std::max(r.max_drift, std::hypot(row.drift_x, row.drift_y));
+            }
             const Instant end = resolve_instant(h, "end");
             const FragmentReport f = fragments(h, end, FragmentParams{0.05, false});
             r.main_fragments = f.main_fragments;
@@ -387,17 +394,18 @@ void study_command(const StudyArgs& a) {
     json table = json::array();
     std::ofstream csv(out / "results.csv");
     csv << "case,series,walls,contact,seed,stop_reason,peak_load_kN,travel_at_peak_mm,"
-           "drift_at_peak_mm,main_fragments,crack_mode,broken_tensile,broken_shear,"
+           "drift_at_peak_mm,max_drift_before_drop_mm,main_fragments,crack_mode,broken_tensile,broken_shear,"
            "tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
     for (const Row& r : rows) {
         csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
             << csv_field(r.kind) << "," << r.seed << "," << r.stop
             << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
-            << r.main_fragments << "," << csv_field(r.mode) << "," << r.tensile << "," << r.shear
+            << r.max_drift * 1e3 << "," << r.main_fragments << "," << csv_field(r.mode) << "," << r.tensile << "," << r.shear
             << "," << r.tsoungui_ratio << "," << r.tsoungui << "," << r.sukumaran << "\n";
         table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
                          {"walls", r.walls}, {"contact", r.kind}, {"seed", r.seed},
                          {"stop_reason", r.stop}, {"drift_at_peak_m", r.drift_at_peak},
+                         {"max_drift_before_drop_m", r.max_drift},
                          {"peak_load_N", r.peak}, {"travel_at_peak_m", r.travel},
                          {"main_fragments", r.main_fragments}, {"crack_mode", r.mode},
                          {"broken_tensile", r.tensile}, {"broken_shear", r.shear},

@@ -25,7 +25,7 @@ namespace fragkit {
 /// Format 2 files still read: what they lack reads as NaN or empty (docs/history-format.md).
 inline constexpr int kHistoryFormatVersion = 3;
 inline constexpr int kOldestHistoryFormat = 2;
-inline constexpr const char* kFragkitVersion = "0.3.0";  // 0.3: reversed sums the default
+inline constexpr const char* kFragkitVersion = "0.4.0";  // 0.4: wall friction, escape guard
 
 /// A history that cannot be read: names the file and what is wrong.
 class HistoryError : public std::runtime_error {

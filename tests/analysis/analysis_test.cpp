@@ -247,3 +247,139 @@ TEST(Criteria, WeibullRoundTripAndCharacteristicStresses) {
 
 }  // namespace
 }  // namespace fragkit
+
+namespace fragkit {
+namespace {
+
+// A planted run for the criteria: walls at `angles`, a peak of `load` on the top wall (90 deg),
+// contacts on the rim, ball positions at the peak moved by `shift` (a grain that has drifted),
+// and a series that ends by `stop`. The top wall's two contacts sit 4 mm and 5 mm either side
+// of its load line, so w/2 = 5 mm from the line whatever the shift.
+History criteria_run(const std::vector<double>& angles, double load, const std::string& stop,
+                     const Vec3& shift = Vec3::Zero()) {
+    test::Planted p = test::planted(angles, [](const Vec3& a, const Vec3& b) {
+        return (a.x() < 0) != (b.x() < 0);  // a diametral split along x = 0
+    });
+    History h = p.h;
+    h.stop_reason = stop;
+    h.top_wall = 0;
+    Snapshot peak = h.snapshots.front();
+    peak.label = "peak";
+    peak.step = 400;
+    peak.load = load;
+    for (int b = 0; b < peak.x.cols(); ++b) peak.x.col(b) += shift;
+    std::vector<Vec3> pts, fs;
+    for (std::size_t w = 0; w < angles.size(); ++w) {
+        const Vec3 u = test::rim(angles[w]).normalized();
+        const Vec3 t(-u.y(), u.x(), 0);
+        const double f = w == 0 ? load : load;  // equal normal forces on every wall
+        for (double off : {-4e-3, 5e-3}) {
+            pts.push_back(test::rim(angles[w]) + off * t);
+            fs.push_back(-0.5 * f * u);
+            peak.contact_wall.push_back(static_cast<int>(w));
+            peak.contact_ball.push_back(0);
+        }
+    }
+    peak.contact_point.resize(3, pts.size());
+    peak.contact_force.resize(3, pts.size());
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+        peak.contact_point.col(k) = pts[k];
+        peak.contact_force.col(k) = fs[k];
+    }
+    h.snapshots.insert(h.snapshots.begin() + 1, peak);
+    h.series.clear();
+    for (double f : {0.3 * load, load, stop == "load_drop" ? 0.2 * load : 0.9 * load}) {
+        SeriesRow row;
+        row.travel.assign(angles.size(), 0);
+        row.force.assign(angles.size(), f);
+        row.force_vector.assign(angles.size(), Vec3::Zero());
+        h.series.push_back(row);
+    }
+    return h;
+}
+
+const CriterionRow& row_of(const CriteriaReport& r, const std::string& prefix) {
+    for (const CriterionRow& c : r.rows)
+        if (c.criterion.rfind(prefix, 0) == 0) return c;
+    throw std::runtime_error("no row " + prefix);
+}
+
+TEST(Criteria, HondrosSmallAngleBranchIsItsSeries) {
+    // Just below the branch the series and the closed form agree to rounding; the coefficient
+    // 2/3 instead of 4/3 would be 6.5e-9 off there.
+    const double a = 0.99 * kHondrosSeriesBelow;
+    const double closed = (std::sin(2 * a) - a) / a;
+    EXPECT_NEAR(hondros_factor(a), closed, 2e-15);
+    EXPECT_GT(std::abs((1 - 2 * a * a / 3) - closed), 6e-9);
+    EXPECT_NEAR(hondros_factor(kHondrosSeriesBelow), 1 - 4 * kHondrosSeriesBelow * kHondrosSeriesBelow / 3,
+                2e-15);
+    EXPECT_EQ(hondros_factor(0.0), 1.0);
+}
+
+TEST(Criteria, ContactWidthIsMeasuredFromTheWallsLoadLine) {
+    // w/2 = 5 mm on the planted grain, whose bounding cylinder (0.3) has D = 44.785 mm:
+    // alpha = asin(10/44.785) = 12.902 deg, k_H = (sin 25.804 deg - 0.225186) / 0.225186 =
+    // 0.933070, shifted grain or not (from the centroid of the shifted grain it would be
+    // asin(16/44.785) = 20.9 deg).
+    for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(3e-3, 0, 0)}) {
+        const CriteriaReport r = evaluate_criteria(criteria_run({90, 270}, 5000, "load_drop", shift));
+        EXPECT_NEAR(r.diameter, 44.785e-3, 1e-6);
+        EXPECT_NEAR(r.walls[0].half_angle * 180 / kPi, 12.902, 1e-3) << shift.x();
+        EXPECT_NEAR(hondros_factor(r.walls[0].half_angle), 0.933070, 1e-5);
+    }
+}
+
+TEST(Criteria, TheRowThatSuppliesTheStrengthIsTheReferenceNotAVerdict) {
+    const CriteriaReport r = evaluate_criteria(criteria_run({90, 270}, 5000, "load_drop"));
+    ASSERT_TRUE(r.outcome.broke);
+    EXPECT_EQ(r.outcome.main_fragments, 2);  // the planted split
+    EXPECT_TRUE(r.strength_from_this_run);
+    const CriterionRow& b = row_of(r, "Brazilian 2P");
+    EXPECT_EQ(b.verdict, "reference");
+    EXPECT_FALSE(b.predicted_load.has_value());
+    // Given a strength, the same row is a prediction: sigma_c pi R T, scored against the peak.
+    CriteriaParams p;
+    p.grain_strength = 2.0 * 5000 / (kPi * r.diameter * r.length) * 1.5;  // 50% above the peak's
+    const CriteriaReport g = evaluate_criteria(criteria_run({90, 270}, 5000, "load_drop"), p);
+    const CriterionRow& bg = row_of(g, "Brazilian 2P");
+    ASSERT_TRUE(bg.predicted_load.has_value());
+    EXPECT_NEAR(*bg.predicted_load, 7500, 1e-6);
+    EXPECT_EQ(bg.verdict, "disagrees");  // 50% off, beyond the 25% agreement band
+    EXPECT_NE(bg.basis.find("given"), std::string::npos) << bg.basis;
+    EXPECT_NE(row_of(g, "Tsoungui").basis.find("given"), std::string::npos);
+}
+
+TEST(Criteria, NothingIsScoredAgainstAGrainThatDidNotBreak) {
+    for (const char* stop : {"escaped", "max_travel"}) {
+        const CriteriaReport r = evaluate_criteria(criteria_run({90, 270}, 5000, stop));
+        EXPECT_FALSE(r.outcome.broke) << stop;
+        EXPECT_FALSE(r.strength_from_this_run);  // an escape is no strength: the lab target
+        EXPECT_NE(r.grain_strength_source.find("laboratory"), std::string::npos);
+        for (const CriterionRow& c : r.rows)
+            EXPECT_TRUE(c.verdict == "not scored" || c.verdict == "n/a") << c.criterion << ": " << c.verdict;
+        EXPECT_EQ(row_of(r, "Brazilian 2P").verdict, "not scored");
+    }
+    // Tsoungui predicts no failure under four equal forces (sigma_t = -2P/(pi R T) < 0): that
+    // disagrees with a grain that broke, and is not scored against one that escaped.
+    const CriteriaReport broke = evaluate_criteria(criteria_run({90, 180, 270, 0}, 5000, "load_drop"));
+    EXPECT_LT(broke.tsoungui.sigma_t, 0);
+    EXPECT_EQ(row_of(broke, "Tsoungui").verdict, "disagrees");
+    const CriteriaReport held = evaluate_criteria(criteria_run({90, 180, 270, 0}, 5000, "escaped"));
+    EXPECT_EQ(row_of(held, "Tsoungui").verdict, "not scored");
+}
+
+TEST(Criteria, AFormatTwoHistoryHasItsOutcomeInferredFromTheLoad) {
+    History h = criteria_run({90, 270}, 5000, "load_drop");
+    h.stop_reason.clear();
+    RunOutcome o = run_outcome(h);
+    EXPECT_EQ(o.stop_reason, "load_drop");
+    EXPECT_TRUE(o.inferred);
+    h = criteria_run({90, 270}, 5000, "max_travel");
+    h.stop_reason.clear();
+    o = run_outcome(h);
+    EXPECT_EQ(o.stop_reason, "max_travel");
+    EXPECT_FALSE(o.broke);
+}
+
+}  // namespace
+}  // namespace fragkit

@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""Markdown tables from `fragkit study` results (REPORT/results.csv), for the README and docs.
+
+    results_table.py study REPORT/results.csv [--into FILE --marker NAME]
+    results_table.py friction OUT/friction [--study REPORT/results.csv] [--into FILE --marker NAME]
+    results_table.py peer REPORT/results.csv [--into FILE --marker NAME]
+
+With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
+`<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
+"""
+import argparse
+import csv
+import os
+import re
+import sys
+
+STOP = {"load_drop": "load drop", "escaped": "**escaped**", "max_travel": "travel cap, no drop"}
+
+# ../shared/data/packings/yade_study.md: YADE 2023.02a on the shared 7200-ball packing.
+YADE = {
+    "diametral_plate": (9.22, 0.98, 2, 3142),
+    "diametral_cylinder": (8.54, 1.10, 2, 2646),
+    "diametral_linear": (3.67, 1.00, 1, 865),
+    "three_alpha20_plate": (10.67, 0.89, 1, 2721),
+    "three_alpha30_plate": (11.34, 0.94, 1, 2995),
+    "three_alpha45_plate": (14.53, 1.18, 2, 4337),
+    "three_alpha60_plate": (15.30, 1.41, 1, 6969),
+    "four90_plate": (16.08, 1.59, 3, 7747),
+    "four90_linear": (3.21, 0.79, 1, 1991),
+    "eight_plate": (13.72, 1.40, 2, 9738),
+}
+ORDER = ["diametral_plate", "diametral_cylinder", "diametral_linear"] + [
+    f"three_alpha{a}_{k}" for k in ("plate", "linear") for a in (20, 30, 45, 60)
+] + ["four90_plate", "four90_linear", "eight_plate"]
+
+
+def rows_of(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {r["case"]: r for r in rows}
+
+
+def ordered(names):
+    known = [n for n in ORDER if n in names]
+    return known + sorted(n for n in names if n not in ORDER)
+
+
+def stop(r):
+    return STOP.get(r["stop_reason"], r["stop_reason"])
+
+
+def study_table(results):
+    rows = rows_of(results)
+    out = ["| case | walls | contact | how it ended | peak (kN) | travel at peak (mm) | "
+           "drift at peak (mm) | main fragments | crack mode | broken tensile / shear |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for n in ordered(rows):
+        r = rows[n]
+        peak = f"{float(r['peak_load_kN']):.2f}"
+        if r["stop_reason"] != "load_drop":
+            peak = f"({peak}: not a strength)"
+        out.append(f"| {n} | {r['walls']} | {r['contact']} | {stop(r)} | {peak} | "
+                   f"{float(r['travel_at_peak_mm']):.3f} | {float(r['drift_at_peak_mm']):.2f} | "
+                   f"{r['main_fragments']} | {r['crack_mode']} | {r['broken_tensile']} / "
+                   f"{r['broken_shear']} |")
+    return "\n".join(out)
+
+
+def friction_table(folder, study):
+    rows = rows_of(os.path.join(folder, "report", "results.csv"))
+    by = {}
+    for name, r in rows.items():
+        m = re.fullmatch(r"(.+)_mu([0-9.]+)", name)
+        if m:
+            by.setdefault(m.group(1), {})[m.group(2)] = r
+    if study:
+        for name, r in rows_of(study).items():
+            if name in by:
+                by[name].setdefault("0.5", r)
+    out = ["| case | wall friction | how it ended | peak (kN) | travel at peak (mm) | "
+           "drift at peak (mm) | largest drift before the drop (mm) | main fragments | crack mode |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for n in ordered(by):
+        for mu in sorted(by[n], key=float):
+            r = by[n][mu]
+            out.append(f"| {n} | {mu} | {stop(r)} | {float(r['peak_load_kN']):.2f} | "
+                       f"{float(r['travel_at_peak_mm']):.3f} | {float(r['drift_at_peak_mm']):.2f} | "
+                       f"{float(r['max_drift_before_drop_mm']):.2f} | {r['main_fragments']} | "
+                       f"{r['crack_mode']} |")
+    return "\n".join(out)
+
+
+def peer_table(results):
+    rows = rows_of(results)
+    out = ["| case | YADE peak (kN) | fragkit peak (kN) | difference | YADE travel (mm) | "
+           "fragkit travel (mm) | YADE main fragments | fragkit main fragments | "
+           "YADE broken bonds | fragkit broken bonds | fragkit: how it ended, drift at peak (mm) |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for n in ordered(YADE):
+        if n not in rows:
+            continue
+        r, (yp, yt, yf, yb) = rows[n], YADE[n]
+        p = float(r["peak_load_kN"])
+        broken = int(r["broken_tensile"]) + int(r["broken_shear"])
+        out.append(f"| {n} | {yp:.2f} | {p:.2f} | {100 * (p / yp - 1):+.0f}% | {yt:.2f} | "
+                   f"{float(r['travel_at_peak_mm']):.2f} | {yf} | {r['main_fragments']} | {yb} | "
+                   f"{broken} | {stop(r)}, {float(r['drift_at_peak_mm']):.2f} |")
+    return "\n".join(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("kind", choices=["study", "friction", "peer"])
+    ap.add_argument("source")
+    ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
+    ap.add_argument("--into")
+    ap.add_argument("--marker")
+    a = ap.parse_args()
+    table = {"study": lambda: study_table(a.source),
+             "friction": lambda: friction_table(a.source, a.study),
+             "peer": lambda: peer_table(a.source)}[a.kind]()
+    if not a.into:
+        print(table)
+        return
+    text = open(a.into).read()
+    begin, end = f"<!-- {a.marker}:begin -->", f"<!-- {a.marker}:end -->"
+    if begin not in text or end not in text:
+        sys.exit(f"{a.into}: no {begin} ... {end} block to replace")
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    open(a.into, "w").write(head + begin + "\n" + table + "\n" + end + tail)
+    print(f"{a.into}: {a.marker} table replaced ({table.count(chr(10)) - 1} rows)")
+
+
+if __name__ == "__main__":
+    main()
