@@ -97,19 +97,32 @@ double hiramatsu_oka(double force, double d) { return 2.8 * force / (kPi * d * d
 RunOutcome run_outcome(const History& h) {
     RunOutcome o;
     o.stop_reason = h.stop_reason;
-    if (o.stop_reason.empty() && !h.series.empty()) {
-        // Format 2 recorded no stop reason: a last load under half the peak is a drop (every
-        // stop_load_fraction the shipped cases used is at most 0.5), else the travel cap.
-        const double peak = h.series[h.peak_row()].force[h.top_wall];
-        o.stop_reason = h.series.back().force[h.top_wall] < 0.5 * peak ? "load_drop" : "max_travel";
-        o.inferred = true;
+    // After the peak, a load under half of it: the grain has failed (the run's escape guard
+    // stops watching at the same share, solver/run/run.cpp).
+    constexpr double kDropShare = 0.5;
+    bool dropped = false;
+    if (!h.series.empty()) {
+        const int pr = h.peak_row();
+        const double peak = h.series[pr].force[h.top_wall];
+        for (std::size_t k = pr; k < h.series.size(); ++k)
+            dropped = dropped || h.series[k].force[h.top_wall] < kDropShare * peak;
+        if (o.stop_reason.empty()) {
+            // Format 2 recorded no stop reason: a last load under half the peak is a drop
+            // (every stop_load_fraction the shipped cases used is at most 0.5), else the cap.
+            o.stop_reason = h.series.back().force[h.top_wall] < kDropShare * peak ? "load_drop"
+                                                                                  : "max_travel";
+            o.inferred = true;
+        }
     }
-    o.broke = o.stop_reason == "load_drop";
+    // A run that reached its travel cap after such a drop broke as well: its pieces still
+    // carried some load.
+    o.broke = o.stop_reason == "load_drop" || (o.stop_reason == "max_travel" && dropped);
     if (h.snapshot("end"))
         o.main_fragments = fragments(h, resolve_instant(h, "end"), FragmentParams{0.05, false}).main_fragments;
     const std::string frags = std::to_string(o.main_fragments) + " main fragment" +
                               (o.main_fragments == 1 ? "" : "s") + " at the end";
-    if (o.broke) o.text = "broke: the load dropped after the peak; " + frags;
+    if (o.stop_reason == "load_drop") o.text = "broke: the load dropped after the peak; " + frags;
+    else if (o.broke) o.text = "broke: the load fell below half its peak before the travel cap; " + frags;
     else if (o.stop_reason == "escaped") o.text = "did not break: the grain escaped from between the walls";
     else if (o.stop_reason == "max_travel") o.text = "did not break: the travel cap came before any load drop; " + frags;
     else o.text = "did not break: the run stopped (" + o.stop_reason + ") before any load drop";
@@ -192,7 +205,7 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     const double brazil = brazilian_stress(r.peak_load, r.diameter, r.length);
     if (p.grain_strength > 0) {
         r.grain_strength = p.grain_strength;
-        r.grain_strength_source = "given";
+        r.grain_strength_source = p.strength_source;
     } else if (r.coordination == 2 && r.outcome.broke) {
         r.grain_strength = brazil;
         r.grain_strength_source = "this run (diametral): 2P/(pi D T) at its peak";

@@ -76,7 +76,9 @@ struct WallAtPeak {
 struct RunOutcome {
     std::string stop_reason;  ///< the history's; for format 2 files inferred from the series
     bool inferred = false;    ///< stop_reason was inferred (a format 2 file)
-    bool broke = false;       ///< the load dropped after the peak: the grain failed
+    /// The grain failed: the run stopped on its load drop, or reached its travel cap after the
+    /// load had fallen below half the peak.
+    bool broke = false;
     int main_fragments = 0;   ///< at the end, >= 5% of the mass each
     std::string text;         ///< one line for a reader
 };
@@ -116,6 +118,7 @@ struct CriteriaParams {
     /// The grain's diametral strength sigma_c [Pa]; 0 = from this run if it is diametral,
     /// else the laboratory target 8.4 kN on the study's grain.
     double grain_strength = 0;
+    std::string strength_source = "given";  ///< where a given grain_strength came from
     double agree_within = 0.25;  ///< a predicted load within this fraction of the peak agrees
     int sukumaran_sign = +1;
 };

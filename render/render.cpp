@@ -420,6 +420,27 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
         xmax = xmax > 0 ? 1.05 * xmax : 1;
         ymax = ymax > 0 ? 1.1 * ymax : 1;
     }
+    if (o.identity_line) {
+        double top = 0;
+        for (const Curve& c : curves) {
+            for (double v : c.travel_mm) top = std::max(top, v);
+            for (double v : c.load_kN) top = std::max(top, v);
+        }
+        xmin = ymin = 0;
+        xmax = ymax = top > 0 ? 1.1 * top : 1;
+        vtkNew<vtkTable> t;
+        vtkNew<vtkDoubleArray> xs, ys;
+        xs->SetName("x");
+        ys->SetName("y = x");
+        t->AddColumn(xs);
+        t->AddColumn(ys);
+        t->SetNumberOfRows(2);
+        for (vtkIdType r = 0; r < 2; ++r) t->SetValue(r, 0, r * xmax), t->SetValue(r, 1, r * xmax);
+        vtkPlot* diagonal = chart->AddPlot(vtkChart::LINE);
+        diagonal->SetInputData(t, 0, 1);
+        diagonal->SetColor(150, 150, 150, 255);
+        diagonal->SetWidth(1.5);
+    }
     vtkNew<vtkTable> marks;
     {
         vtkNew<vtkDoubleArray> mx, my;

@@ -58,6 +58,8 @@ struct ChartOptions {
     std::string x_title = "top-wall travel (mm)", y_title = "load (kN)";
     bool mark_peaks = true;
     bool lines = true;  ///< false: points only (a probability plot)
+    /// Both axes from 0 to one common maximum, with the line y = x (predicted against observed).
+    bool identity_line = false;
 };
 
 /// Where the chart's x axis landed, for checking marks against data.

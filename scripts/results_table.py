@@ -14,7 +14,7 @@ import os
 import re
 import sys
 
-STOP = {"load_drop": "load drop", "escaped": "**escaped**", "max_travel": "travel cap, no drop"}
+STOP = {"load_drop": "load drop", "escaped": "**escaped**"}
 
 # ../shared/data/packings/yade_study.md: YADE 2023.02a on the shared 7200-ball packing.
 YADE = {
@@ -46,6 +46,8 @@ def ordered(names):
 
 
 def stop(r):
+    if r["stop_reason"] == "max_travel":
+        return "travel cap after a load drop" if r["broke"] == "yes" else "travel cap, **no load drop**"
     return STOP.get(r["stop_reason"], r["stop_reason"])
 
 
@@ -57,7 +59,7 @@ def study_table(results):
     for n in ordered(rows):
         r = rows[n]
         peak = f"{float(r['peak_load_kN']):.2f}"
-        if r["stop_reason"] != "load_drop":
+        if r["broke"] != "yes":
             peak = f"({peak}: not a strength)"
         out.append(f"| {n} | {r['walls']} | {r['contact']} | {stop(r)} | {peak} | "
                    f"{float(r['travel_at_peak_mm']):.3f} | {float(r['drift_at_peak_mm']):.2f} | "

@@ -202,6 +202,7 @@ void criteria_command(const Args& a) {
         h = read_history(a.history);
         CriteriaParams p;
         p.grain_strength = a.strength;
+        p.strength_source = "given with --strength";
         const CriteriaReport r = evaluate_criteria(h, p);
         if (a.json) {
             std::printf("%s\n", criteria_json(r).dump(2).c_str());

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -94,17 +95,26 @@ struct Row {
     int walls = 0, seed = 0, seed_index = 0;
     double peak = 0, travel = 0;
     std::string stop;         ///< how the run ended (History::stop_reason)
+    bool broke = false;       ///< run_outcome: the grain failed (a strength to report)
     double drift_at_peak = 0; ///< grain centroid drift at the peak [m]
     double max_drift = 0;     ///< the largest before the load first fell to half its peak [m]
     int main_fragments = 0, tensile = 0, shear = 0;
-    std::string mode, tsoungui, sukumaran;
+    std::string mode;
     double tsoungui_ratio = 0;
+    /// Per scored criterion (kScored): predicted failure load [N] (NaN: none) and verdict.
+    std::vector<std::pair<double, std::string>> predicted;
+    std::string strength_basis;
     std::string history, crack_peak, crack_end;
     Curve curve;
 };
 
+// The criteria with a predicted failure load, as the study tabulates them: the row's name
+// prefix in CriteriaReport, and the column's.
+const std::vector<std::pair<std::string, std::string>> kScored = {
+    {"Brazilian 2P", "brazilian"}, {"Tsoungui", "tsoungui"}, {"Sukumaran", "sukumaran"}};
+
 // A run gives a strength only if its load dropped: the grain broke.
-bool broke(const Row& r) { return r.stop == "load_drop"; }
+bool broke(const Row& r) { return r.broke; }
 
 std::string stop_text(const Row& r) {
     char b[96];
@@ -113,7 +123,7 @@ std::string stop_text(const Row& r) {
         std::snprintf(b, sizeof b, "escaped: drift %.2f mm at the peak", r.drift_at_peak * 1e3);
         return b;
     }
-    if (r.stop == "max_travel") return "travel cap, no load drop";
+    if (r.stop == "max_travel") return r.broke ? "travel cap, after a load drop" : "travel cap, no load drop";
     return r.stop;
 }
 
@@ -253,9 +263,9 @@ void study_command(const StudyArgs& a) {
             const RunSummary s = run_case(j.spec, opt);
             std::ofstream(j.dir / "summary.json") << summary_json(s, opt.history_path).dump(2) << "\n";
             std::lock_guard<std::mutex> lock(io);
-            std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm (%.0f s)\n",
+            std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n",
                          ++done, total, j.spec.name.c_str(), s.peak_load / 1e3,
-                         s.travel_at_peak * 1e3, s.wall_seconds);
+                         s.travel_at_peak * 1e3, s.stop_reason.c_str(), s.wall_seconds);
         } catch (const std::exception& e) {
             ++failed;
             std::lock_guard<std::mutex> lock(io);
@@ -292,7 +302,9 @@ void study_command(const StudyArgs& a) {
             const int pr = h.peak_row();
             r.peak = h.series[pr].force[h.top_wall];
             r.travel = h.series[pr].travel[h.top_wall];
-            r.stop = h.stop_reason.empty() ? "not recorded" : h.stop_reason;
+            const RunOutcome outcome = run_outcome(h);
+            r.stop = outcome.stop_reason + (outcome.inferred ? " (inferred)" : "");
+            r.broke = outcome.broke;
             r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
             double running_peak = 0;
             for (const SeriesRow& row : h.series) {
@@ -305,13 +317,22 @@ void study_command(const StudyArgs& a) {
             r.main_fragments = f.main_fragments;
             r.mode = classify(h, end, f).label;
             for (const BondBreakEvent& e : h.events) (e.mode == BondState::BrokenTensile ? r.tensile : r.shear)++;
+            // sigma_c from the calibration case; that case itself is the reference (its own
+            // 2P/(pi D T) would agree with it by construction).
             CriteriaParams cp;
-            cp.grain_strength = grain_strength;
-            const CriteriaReport cr = evaluate_criteria(h, cp);
-            for (const CriterionRow& row : cr.rows) {
-                if (row.criterion.rfind("Tsoungui", 0) == 0) r.tsoungui = row.verdict;
-                if (row.criterion.rfind("Sukumaran", 0) == 0) r.sukumaran = row.verdict;
+            const bool calibration_case = j.base_name == "diametral_plate" && j.seed_index == 0;
+            if (grain_strength > 0 && !calibration_case) {
+                cp.grain_strength = grain_strength;
+                cp.strength_source = "the calibration case diametral_plate: 2P/(pi D T) at its peak";
             }
+            const CriteriaReport cr = evaluate_criteria(h, cp);
+            for (const auto& [prefix, column] : kScored)
+                for (const CriterionRow& row : cr.rows)
+                    if (row.criterion.rfind(prefix, 0) == 0)
+                        r.predicted.push_back({row.predicted_load ? *row.predicted_load
+                                                                  : std::numeric_limits<double>::quiet_NaN(),
+                                               row.verdict});
+            r.strength_basis = cr.grain_strength_source;
             r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
             r.curve = load_curve(h);
             CrackImageOptions o;
@@ -393,24 +414,37 @@ void study_command(const StudyArgs& a) {
     // Tables: CSV and JSON beside the HTML.
     json table = json::array();
     std::ofstream csv(out / "results.csv");
-    csv << "case,series,walls,contact,seed,stop_reason,peak_load_kN,travel_at_peak_mm,"
+    csv << "case,series,walls,contact,seed,stop_reason,broke,peak_load_kN,travel_at_peak_mm,"
            "drift_at_peak_mm,max_drift_before_drop_mm,main_fragments,crack_mode,broken_tensile,broken_shear,"
-           "tsoungui_sigma_t_over_sigma_c,tsoungui,sukumaran\n";
+           "tsoungui_sigma_t_over_sigma_c";
+    for (const auto& [prefix, column] : kScored) csv << "," << column << "_predicted_kN," << column << "_verdict";
+    csv << "\n";
     for (const Row& r : rows) {
         csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
-            << csv_field(r.kind) << "," << r.seed << "," << r.stop
-            << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
+            << csv_field(r.kind) << "," << r.seed << "," << csv_field(r.stop) << ","
+            << (r.broke ? "yes" : "no") << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
             << r.max_drift * 1e3 << "," << r.main_fragments << "," << csv_field(r.mode) << "," << r.tensile << "," << r.shear
-            << "," << r.tsoungui_ratio << "," << r.tsoungui << "," << r.sukumaran << "\n";
+            << "," << r.tsoungui_ratio;
+        json criteria = json::array();
+        for (std::size_t k = 0; k < r.predicted.size() && k < kScored.size(); ++k) {
+            const auto& [load, verdict] = r.predicted[k];
+            csv << ",";
+            if (std::isfinite(load)) csv << load / 1e3;
+            csv << "," << csv_field(verdict);
+            criteria.push_back({{"criterion", kScored[k].second},
+                                {"predicted_load_N", std::isfinite(load) ? json(load) : json(nullptr)},
+                                {"verdict", verdict}});
+        }
+        csv << "\n";
         table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
                          {"walls", r.walls}, {"contact", r.kind}, {"seed", r.seed},
-                         {"stop_reason", r.stop}, {"drift_at_peak_m", r.drift_at_peak},
+                         {"stop_reason", r.stop}, {"broke", r.broke}, {"drift_at_peak_m", r.drift_at_peak},
                          {"max_drift_before_drop_m", r.max_drift},
                          {"peak_load_N", r.peak}, {"travel_at_peak_m", r.travel},
                          {"main_fragments", r.main_fragments}, {"crack_mode", r.mode},
                          {"broken_tensile", r.tensile}, {"broken_shear", r.shear},
                          {"tsoungui_sigma_t_over_sigma_c", r.tsoungui_ratio},
-                         {"tsoungui", r.tsoungui}, {"sukumaran", r.sukumaran},
+                         {"criteria", criteria}, {"grain_strength_source", r.strength_basis},
                          {"history", r.history}});
     }
 
@@ -485,7 +519,7 @@ void study_command(const StudyArgs& a) {
     for (const auto& [name, members] : series) {
         html << "<h2>" << html_escape(name) << "</h2>\n<table><tr><th>case</th><th>walls</th><th>contact</th>"
                 "<th>how it ended</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
-                "<th>broken tensile / shear</th><th>Tsoungui sigma_t/sigma_c</th><th>Tsoungui</th><th>Sukumaran (unverified)</th></tr>\n";
+                "<th>broken tensile / shear</th><th>Tsoungui sigma_t/sigma_c</th></tr>\n";
         for (const Row* r : members) {
             const auto& pk = peaks_of[r->base];
             // A run that did not end in a load drop has no strength to show.
@@ -497,8 +531,7 @@ void study_command(const StudyArgs& a) {
             html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
                  << "</td><td>" << html_escape(stop_text(*r)) << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
                  << r->main_fragments << "</td><td>" << html_escape(r->mode) << "</td><td>" << r->tensile << " / "
-                 << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td><td>" << r->tsoungui
-                 << "</td><td>" << r->sukumaran << "</td></tr>\n";
+                 << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td></tr>\n";
         }
         html << "</table>\n";
         if (chart_of.count(name)) html << "<img src=\"" << chart_of[name] << "\" alt=\"" << html_escape(name) << "\">\n";
@@ -517,14 +550,58 @@ void study_command(const StudyArgs& a) {
         html << "</table>\n";
         for (const auto& [base, file] : weibull_chart) html << "<img src=\"" << file << "\" style=\"width:45%\">\n";
     }
+    // Criteria across the study: each criterion's predicted failure load against the observed
+    // peak, for every case whose grain broke.
+    {
+        std::vector<Curve> points;
+        for (std::size_t k = 0; k < kScored.size(); ++k) {
+            Curve c;
+            c.name = kScored[k].second;
+            for (const Row& r : rows)
+                if (r.seed_index == 0 && broke(r) && k < r.predicted.size() &&
+                    std::isfinite(r.predicted[k].first)) {
+                    c.travel_mm.push_back(r.peak / 1e3);
+                    c.load_kN.push_back(r.predicted[k].first / 1e3);
+                }
+            if (!c.travel_mm.empty()) points.push_back(c);
+        }
+        html << "<h2>Criteria: predicted against observed peak load</h2>\n<p>sigma_c = "
+             << cell(grain_strength / 1e6, "%.3f")
+             << " MPa, the calibration case diametral_plate's 2P/(pi D T) at its peak (0: it did not break, "
+                "and the 8.4 kN laboratory target was used); that case is the reference, with no verdict. "
+                "A prediction agrees within 25% of the observed peak; runs whose grain did not break are not scored. "
+                "Ben-Nun &amp; Einav: not evaluated, formula not yet verified; Sukumaran: unverified form.</p>\n"
+                "<table><tr><th>case</th><th>how it ended</th><th>observed peak (kN)</th>";
+        for (const auto& [prefix, column] : kScored) html << "<th>" << column << ": predicted (kN), verdict</th>";
+        html << "</tr>\n";
+        for (const Row& r : rows) {
+            if (r.seed_index != 0) continue;
+            html << "<tr><td>" << html_escape(r.name) << "</td><td>" << html_escape(stop_text(r)) << "</td><td>"
+                 << cell(r.peak / 1e3, "%.2f") << "</td>";
+            for (const auto& [load, verdict] : r.predicted)
+                html << "<td>" << (std::isfinite(load) ? cell(load / 1e3, "%.2f") + ", " : std::string())
+                     << html_escape(verdict) << "</td>";
+            html << "</tr>\n";
+        }
+        html << "</table>\n";
+        if (!points.empty()) {
+            ChartOptions co;
+            co.title = "Predicted failure load against the observed peak";
+            co.x_title = "observed peak load (kN)";
+            co.y_title = "predicted failure load (kN)";
+            co.lines = false;
+            co.mark_peaks = false;
+            co.identity_line = true;
+            write_png(render_chart(points, co), (out / "criteria_predicted_vs_observed.png").string());
+            html << "<img src=\"criteria_predicted_vs_observed.png\" alt=\"predicted against observed\" style=\"width:60%\">\n";
+        }
+    }
     html << "<h2>Crack patterns (peak, end)</h2>\n";
     for (const Row& r : rows)
         if (!r.crack_end.empty())
             html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode)
                  << (broke(r) ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_end << "\"></div>\n";
-    html << "<p>Criteria: sigma_c = " << cell(grain_strength / 1e6, "%.3f")
-         << " MPa (the diametral plate case's 2P/(pi D T); 0 means the 8.4 kN laboratory target was used). Ben-Nun &amp; Einav: not evaluated, formula not yet verified.</p>\n";
     html << "</body></html>\n";
     const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},
                          {"grain_strength_Pa", grain_strength}, {"runs", total}, {"failed", failed.load()},

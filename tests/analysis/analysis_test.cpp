@@ -368,6 +368,15 @@ TEST(Criteria, NothingIsScoredAgainstAGrainThatDidNotBreak) {
     EXPECT_EQ(row_of(held, "Tsoungui").verdict, "not scored");
 }
 
+TEST(Criteria, ATravelCapAfterTheLoadFellBelowHalfItsPeakIsABreak) {
+    History h = criteria_run({90, 270}, 5000, "load_drop");  // ends at 20% of the peak
+    h.stop_reason = "max_travel";  // a stop fraction under 0.2 would have let it run on
+    EXPECT_TRUE(run_outcome(h).broke);
+    EXPECT_NE(run_outcome(h).text.find("below half its peak"), std::string::npos);
+    // ... but not if the load never fell below half (here it ends at 90%).
+    EXPECT_FALSE(run_outcome(criteria_run({90, 270}, 5000, "max_travel")).broke);
+}
+
 TEST(Criteria, AFormatTwoHistoryHasItsOutcomeInferredFromTheLoad) {
     History h = criteria_run({90, 270}, 5000, "load_drop");
     h.stop_reason.clear();

@@ -17,10 +17,12 @@ ball_diameter = 0.003
 max_travel = 0.0015
 settle_steps = 500
 TOML
-walls() { for a in "$@"; do printf '[[walls]]\nkind = "%s"\nangle_deg = %s\nspeed = 0.01\n' "$KIND" "$a"; done; }
+walls() { for a in "$@"; do printf '[[walls]]\nkind = "%s"\nangle_deg = %s\nspeed = 0.01\nfriction = %s\n' "$KIND" "$a" "${MU:-0.5}"; done; }
 { cat "$T/cases/base.toml.in"; KIND=plate walls 90 270; } > "$T/cases/diametral_plate.toml"
 { cat "$T/cases/base.toml.in"; KIND=linear walls 90 270; } > "$T/cases/diametral_linear.toml"
 { cat "$T/cases/base.toml.in"; KIND=plate walls 90 240 300; } > "$T/cases/three_alpha30_plate.toml"
+# Frictionless cylinders 2 deg off the diameter: the grain slides out (the escape guard).
+{ cat "$T/cases/base.toml.in"; KIND=cylinder MU=0 walls 90 272; } > "$T/cases/diametral_cylinder.toml"
 rm "$T/cases/base.toml.in"
 
 "$F" study "$T/cases" -o "$T/report" --json > "$T/first.json" 2> "$T/first.err"
@@ -30,18 +32,35 @@ $PY - "$T/first.json" "$T/report" <<'PY'
 import json, os, sys
 j = json.load(open(sys.argv[1]))
 names = sorted(c["case"] for c in j["cases"])
-assert names == ["diametral_linear", "diametral_plate", "three_alpha30_plate"], names
+assert names == ["diametral_cylinder", "diametral_linear", "diametral_plate", "three_alpha30_plate"], names
 assert j["failed"] == 0 and j["skipped"] == 0
+case = {c["case"]: c for c in j["cases"]}
 for c in j["cases"]:
     assert c["peak_load_N"] > 0 and c["crack_mode"], c
     for f in ["run.h5", "summary.json", "crack_peak.png", "crack_end.png"]:
         assert os.path.getsize(os.path.join(sys.argv[2], "cases", c["case"], f)) > 0, f
+# How each run ended; the escape is no strength: not in the findings, not scored.
+esc = case["diametral_cylinder"]
+assert esc["stop_reason"] == "escaped" and esc["max_drift_before_drop_m"] > 0.02 * 0.02, esc
+assert case["diametral_plate"]["stop_reason"] == "load_drop"
+assert all(k["verdict"] in ("not scored", "n/a") for k in esc["criteria"]), esc["criteria"]
+assert not any("cylinder" in f for f in j["findings"]), j["findings"]
+# The calibration case supplies sigma_c: its Brazilian row is the reference, not a verdict.
+brazil = {c["case"]: [k for k in c["criteria"] if k["criterion"] == "brazilian"][0] for c in j["cases"]}
+assert brazil["diametral_plate"]["verdict"] == "reference", brazil
+assert brazil["diametral_linear"]["verdict"] in ("agrees", "disagrees"), brazil
+assert brazil["diametral_linear"]["predicted_load_N"] > 0
 import csv
 rows = list(csv.reader(open(os.path.join(sys.argv[2], "results.csv"))))
-assert len(rows) == 4, rows
+assert len(rows) == 5, rows
 assert all(len(r) == len(rows[0]) for r in rows), rows  # fields with commas are quoted
+for col in ["stop_reason", "drift_at_peak_mm", "brazilian_predicted_kN", "tsoungui_verdict"]:
+    assert col in rows[0], rows[0]
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "Brazilian calibration" in html and "diametral: contact type" in html
+assert "Left out of the chart and the findings: diametral_cylinder (escaped" in html
+assert "Criteria: predicted against observed peak load" in html
+assert os.path.getsize(os.path.join(sys.argv[2], "criteria_predicted_vs_observed.png")) > 0
 assert "http" not in html  # self-contained: no network resources
 assert any(f.startswith("chart_") for f in os.listdir(sys.argv[2]))
 assert any("Under diametral loading" in f for f in j["findings"]), j["findings"]
@@ -51,7 +70,7 @@ echo "ok: first study run"
 before=$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")
 sleep 1
 "$F" study "$T/cases" -o "$T/report" --json > "$T/second.json" 2> "$T/second.err"
-$PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped']==3, j['skipped']"
+$PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped']==4, j['skipped']"
 [ "$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")" = "$before" ]
 grep -q "already finished, skipped" "$T/second.err"
 echo "ok: the second run resumed and did no work"
@@ -59,7 +78,7 @@ echo "ok: the second run resumed and did no work"
 head -c 5000 "$T/report/cases/diametral_plate/run.h5" > "$T/cut.h5"
 mv "$T/cut.h5" "$T/report/cases/diametral_plate/run.h5"
 "$F" study "$T/cases" -o "$T/report" --json > "$T/third.json" 2> "$T/third.err"
-$PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']==2 and j['failed']==0, j"
+$PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']==3 and j['failed']==0, j"
 grep -q "diametral_plate: running it again" "$T/third.err"
 "$F" fragments "$T/report/cases/diametral_plate/run.h5" > /dev/null
 echo "ok: a damaged history is run again"
