@@ -220,6 +220,13 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     // A predicted failure load is set against what happened: scored only where the grain broke.
     auto score = [&](CriterionRow& row) {
         row.basis = basis;
+        if (r.strength_from_this_run) {
+            // Every prediction here scales this run's own peak stress: none is a test of it.
+            row.verdict = "not scored";
+            row.note += (row.note.empty() ? "" : "; ") +
+                        std::string("sigma_c is this run's own strength: no independent test");
+            return;
+        }
         if (!r.outcome.broke) {
             row.verdict = "not scored";
             row.note += (row.note.empty() ? "" : "; ") + std::string("the grain did not break (") +

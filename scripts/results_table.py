@@ -104,7 +104,7 @@ def peer_table(results):
         r, (yp, yt, yf, yb) = rows[n], YADE[n]
         p = float(r["peak_load_kN"])
         broken = int(r["broken_tensile"]) + int(r["broken_shear"])
-        out.append(f"| {n} | {yp:.2f} | {p:.2f} | {100 * (p / yp - 1):+.0f}% | {yt:.2f} | "
+        out.append(f"| {n} | {yp:.2f} | {p:.2f} | {100 * (p / yp - 1):+.1f}% | {yt:.2f} | "
                    f"{float(r['travel_at_peak_mm']):.2f} | {yf} | {r['main_fragments']} | {yb} | "
                    f"{broken} | {stop(r)}, {float(r['drift_at_peak_mm']):.2f} |")
     return "\n".join(out)

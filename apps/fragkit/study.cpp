@@ -551,15 +551,15 @@ void study_command(const StudyArgs& a) {
         for (const auto& [base, file] : weibull_chart) html << "<img src=\"" << file << "\" style=\"width:45%\">\n";
     }
     // Criteria across the study: each criterion's predicted failure load against the observed
-    // peak, for every case whose grain broke.
+    // peak, wherever it was scored (the grain broke, and sigma_c is not the case's own).
     {
         std::vector<Curve> points;
         for (std::size_t k = 0; k < kScored.size(); ++k) {
             Curve c;
             c.name = kScored[k].second;
             for (const Row& r : rows)
-                if (r.seed_index == 0 && broke(r) && k < r.predicted.size() &&
-                    std::isfinite(r.predicted[k].first)) {
+                if (r.seed_index == 0 && k < r.predicted.size() && std::isfinite(r.predicted[k].first) &&
+                    (r.predicted[k].second == "agrees" || r.predicted[k].second == "disagrees")) {
                     c.travel_mm.push_back(r.peak / 1e3);
                     c.load_kN.push_back(r.predicted[k].first / 1e3);
                 }

@@ -337,6 +337,9 @@ TEST(Criteria, TheRowThatSuppliesTheStrengthIsTheReferenceNotAVerdict) {
     const CriterionRow& b = row_of(r, "Brazilian 2P");
     EXPECT_EQ(b.verdict, "reference");
     EXPECT_FALSE(b.predicted_load.has_value());
+    // The other rows only rescale the same peak stress: shown, not scored.
+    EXPECT_EQ(row_of(r, "Tsoungui").verdict, "not scored");
+    EXPECT_NE(row_of(r, "Tsoungui").note.find("own strength"), std::string::npos);
     // Given a strength, the same row is a prediction: sigma_c pi R T, scored against the peak.
     CriteriaParams p;
     p.grain_strength = 2.0 * 5000 / (kPi * r.diameter * r.length) * 1.5;  // 50% above the peak's
