@@ -143,18 +143,23 @@ TEST(History, TruncatedFile) {
     EXPECT_FALSE(e.empty());
 }
 
+// Rewrite an open history's format_version attribute.
+void set_format_version(hid_t file, long long v) {
+    const hid_t a = H5Aopen(file, "format_version", H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_LLONG, &v);
+    H5Aclose(a);
+}
+
 TEST(History, WrongFormatVersionAndForeignHdf5) {
     const std::string path = temp_path("version.h5");
     write_history(planted_history(), path);
     {
         const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
-        const long long v = 99;
-        H5Awrite(a, H5T_NATIVE_LLONG, &v);
-        H5Aclose(a);
+        set_format_version(f, 99);
         H5Fclose(f);
     }
-    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads versions 2 to 3 (written by a newer fragkit)"),
+    EXPECT_NE(read_error(path).find("history format version 99; this fragkit reads versions 2 "
+                                    "to 3 (written by a newer fragkit)"),
               std::string::npos)
         << read_error(path);
     const std::string foreign = temp_path("foreign.h5");
@@ -169,10 +174,7 @@ TEST(History, FormatTwoFilesReadWithoutTheirMissingRecords) {
     write_history(planted_history(), path);
     {
         const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
-        const long long v = 2;
-        H5Awrite(a, H5T_NATIVE_LLONG, &v);
-        H5Aclose(a);
+        set_format_version(f, 2);
         H5Adelete(f, "stop_reason");
         H5Ldelete(f, "series/grain_drift", H5P_DEFAULT);
         H5Ldelete(f, "series/grain_rotation", H5P_DEFAULT);
