@@ -4,6 +4,7 @@
     results_table.py study REPORT/results.csv [--into FILE --marker NAME]
     results_table.py friction OUT/friction [--study REPORT/results.csv] [--into FILE --marker NAME]
     results_table.py peer REPORT/results.csv [--into FILE --marker NAME]
+    results_table.py criteria REPORT/results.csv [--into FILE --marker NAME]
 
 With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
@@ -110,9 +111,27 @@ def peer_table(results):
     return "\n".join(out)
 
 
+def criteria_table(results):
+    rows = rows_of(results)
+    names = ("brazilian", "tsoungui", "sukumaran")
+    out = ["| case | how it ended | observed peak (kN) | " +
+           " | ".join(f"{n}: predicted (kN), verdict" for n in names) + " |",
+           "|---|---|---|" + "---|" * len(names)]
+    for n in ordered(rows):
+        r = rows[n]
+        cells = []
+        for c in names:
+            p, v = r[f"{c}_predicted_kN"], r[f"{c}_verdict"]
+            # A scored row without a load predicted no failure (Tsoungui under confinement).
+            lead = f"{float(p):.2f}, " if p else ("no failure predicted, " if v in ("agrees", "disagrees") else "")
+            cells.append(lead + v)
+        out.append(f"| {n} | {stop(r)} | {float(r['peak_load_kN']):.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["study", "friction", "peer"])
+    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
     ap.add_argument("--into")
@@ -120,7 +139,8 @@ def main():
     a = ap.parse_args()
     table = {"study": lambda: study_table(a.source),
              "friction": lambda: friction_table(a.source, a.study),
-             "peer": lambda: peer_table(a.source)}[a.kind]()
+             "peer": lambda: peer_table(a.source),
+             "criteria": lambda: criteria_table(a.source)}[a.kind]()
     if not a.into:
         print(table)
         return

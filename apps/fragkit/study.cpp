@@ -101,8 +101,13 @@ struct Row {
     int main_fragments = 0, tensile = 0, shear = 0;
     std::string mode;
     double tsoungui_ratio = 0;
-    /// Per scored criterion (kScored): predicted failure load [N] (NaN: none) and verdict.
-    std::vector<std::pair<double, std::string>> predicted;
+    /// Per scored criterion (kScored): predicted failure load [N] (NaN: none), verdict, and the
+    /// predicted mode where it says more than a load ("no failure").
+    struct Prediction {
+        double load;
+        std::string verdict, mode;
+    };
+    std::vector<Prediction> predicted;
     std::string strength_basis;
     std::string history, crack_peak, crack_end;
     Curve curve;
@@ -331,7 +336,8 @@ void study_command(const StudyArgs& a) {
                     if (row.criterion.rfind(prefix, 0) == 0)
                         r.predicted.push_back({row.predicted_load ? *row.predicted_load
                                                                   : std::numeric_limits<double>::quiet_NaN(),
-                                               row.verdict});
+                                               row.verdict,
+                                               row.predicted_load ? std::string() : row.predicted_mode});
             r.strength_basis = cr.grain_strength_source;
             r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
             r.curve = load_curve(h);
@@ -427,12 +433,13 @@ void study_command(const StudyArgs& a) {
             << "," << r.tsoungui_ratio;
         json criteria = json::array();
         for (std::size_t k = 0; k < r.predicted.size() && k < kScored.size(); ++k) {
-            const auto& [load, verdict] = r.predicted[k];
+            const auto& [load, verdict, mode] = r.predicted[k];
             csv << ",";
             if (std::isfinite(load)) csv << load / 1e3;
             csv << "," << csv_field(verdict);
             criteria.push_back({{"criterion", kScored[k].second},
                                 {"predicted_load_N", std::isfinite(load) ? json(load) : json(nullptr)},
+                                {"predicted_mode", mode},
                                 {"verdict", verdict}});
         }
         csv << "\n";
@@ -558,10 +565,10 @@ void study_command(const StudyArgs& a) {
             Curve c;
             c.name = kScored[k].second;
             for (const Row& r : rows)
-                if (r.seed_index == 0 && k < r.predicted.size() && std::isfinite(r.predicted[k].first) &&
-                    (r.predicted[k].second == "agrees" || r.predicted[k].second == "disagrees")) {
+                if (r.seed_index == 0 && k < r.predicted.size() && std::isfinite(r.predicted[k].load) &&
+                    (r.predicted[k].verdict == "agrees" || r.predicted[k].verdict == "disagrees")) {
                     c.travel_mm.push_back(r.peak / 1e3);
-                    c.load_kN.push_back(r.predicted[k].first / 1e3);
+                    c.load_kN.push_back(r.predicted[k].load / 1e3);
                 }
             if (!c.travel_mm.empty()) points.push_back(c);
         }
@@ -578,9 +585,9 @@ void study_command(const StudyArgs& a) {
             if (r.seed_index != 0) continue;
             html << "<tr><td>" << html_escape(r.name) << "</td><td>" << html_escape(stop_text(r)) << "</td><td>"
                  << cell(r.peak / 1e3, "%.2f") << "</td>";
-            for (const auto& [load, verdict] : r.predicted)
+            for (const auto& [load, verdict, mode] : r.predicted)
                 html << "<td>" << (std::isfinite(load) ? cell(load / 1e3, "%.2f") + ", " : std::string())
-                     << html_escape(verdict) << "</td>";
+                     << (mode.empty() ? std::string() : html_escape(mode) + ", ") << html_escape(verdict) << "</td>";
             html << "</tr>\n";
         }
         html << "</table>\n";
