@@ -337,7 +337,11 @@ void study_command(const StudyArgs& a) {
                         r.predicted.push_back({row.predicted_load ? *row.predicted_load
                                                                   : std::numeric_limits<double>::quiet_NaN(),
                                                row.verdict,
-                                               row.predicted_load ? std::string() : row.predicted_mode});
+                                               // "no failure", "no finite crushing force": what a
+                                               // row without a load predicts instead
+                                               row.predicted_load || row.predicted_mode.rfind("mode ", 0) == 0
+                                                   ? std::string()
+                                                   : row.predicted_mode});
             r.strength_basis = cr.grain_strength_source;
             r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
             r.curve = load_curve(h);
