@@ -44,10 +44,17 @@ void expect_same(const History& a, const History& b) {
 }
 
 CaseSpec checkpointed_case() {
-    // A checkpoint every 400 steps (some 15 over the run), interval snapshots on the way.
-    return parse_case(test::small_case_text(0.05, 0.003) +
-                          "[output]\ncheckpoint_every = 400\nsnapshot_every_travel = 0.0002\n",
-                      "ckpt.toml");
+    // A checkpoint every 400 steps (some 15 over the run), interval snapshots on the way, and
+    // walls of two frictions (the top one's own, the bottom one Table 1's): a checkpoint that
+    // lost a wall's friction would resume with the default and differ.
+    std::string text = test::small_case_text(0.05, 0.003);
+    const std::string top = "angle_deg = 90\n";
+    text.replace(text.find(top), top.size(), top + "friction = 0.3\n");
+    const CaseSpec c = parse_case(text + "[output]\ncheckpoint_every = 400\nsnapshot_every_travel = 0.0002\n",
+                                  "ckpt.toml");
+    EXPECT_EQ(c.walls[0].friction, 0.3);
+    EXPECT_EQ(c.walls[1].friction, 0.5);
+    return c;
 }
 
 struct Died : std::runtime_error {
