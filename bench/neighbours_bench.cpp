@@ -12,6 +12,7 @@
 
 #include "solver/history/history.h"
 #include "solver/neighbors.h"
+#include "solver/particles.h"
 
 using namespace fragkit;
 

@@ -1,3 +1,10 @@
+# The vocabulary every module shares (types.h, material.h, events.h, laws/): headers only, no
+# solver machinery, so the history, analysis and render build without the solver or OpenMP.
+add_library(fragkit_vocabulary INTERFACE)
+add_library(fragkit::vocabulary ALIAS fragkit_vocabulary)
+target_include_directories(fragkit_vocabulary INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fragkit_vocabulary INTERFACE Eigen3::Eigen fragkit_options)
+
 add_library(fragkit_solver STATIC
   ball_motion.cpp
   bond_lanes.cpp
@@ -17,7 +24,7 @@ add_library(fragkit_solver STATIC
 add_library(fragkit::solver ALIAS fragkit_solver)
 target_include_directories(fragkit_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragkit_solver
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fragkit_options
+  PUBLIC fragkit::vocabulary Eigen3::Eigen OpenMP::OpenMP_CXX fragkit_options
   PRIVATE fragkit_warnings)
 add_subdirectory(case)
 add_subdirectory(history)

@@ -13,6 +13,7 @@
 #include "bonds.h"
 #include "chunk_queue.h"
 #include "events.h"
+#include "material.h"
 #include "particles.h"
 #include "spin_barrier.h"
 #include "walls.h"
@@ -22,12 +23,6 @@ namespace fragkit {
 
 class StateWriter;
 class StateReader;
-
-struct Material {
-    LinearContact::Params contact;       ///< ball-ball linear part
-    LinearContact::Params wall_contact;  ///< ball-wall contacts
-    ParallelBond::Params bond;
-};
 
 struct SolverParams {
     double damping = 0.7;        ///< local non-viscous damping alpha [-] (physics.md)

@@ -2,4 +2,4 @@
 find_package(HDF5 REQUIRED COMPONENTS C)
 add_library(fragkit_history STATIC history.cpp)
 add_library(fragkit::history ALIAS fragkit_history)
-target_link_libraries(fragkit_history PUBLIC fragkit::solver PRIVATE hdf5::hdf5 fragkit_warnings)
+target_link_libraries(fragkit_history PUBLIC fragkit::vocabulary PRIVATE hdf5::hdf5 fragkit_warnings)

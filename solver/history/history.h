@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "solver/events.h"
-#include "solver/simulation.h"
+#include "solver/material.h"
 
 namespace fragkit {
 

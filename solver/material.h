@@ -1,0 +1,17 @@
+// The parameters of the contact laws a run uses: vocabulary shared by the solver, the case
+// files and the history, with no solver machinery behind it (the history, analysis and render
+// include this, not simulation.h).
+#pragma once
+
+#include "laws/linear_contact.h"
+#include "laws/parallel_bond.h"
+
+namespace fragkit {
+
+struct Material {
+    LinearContact::Params contact;       ///< ball-ball linear part
+    LinearContact::Params wall_contact;  ///< ball-wall contacts
+    ParallelBond::Params bond;
+};
+
+}  // namespace fragkit
