@@ -97,20 +97,24 @@ double hiramatsu_oka(double force, double d) { return 2.8 * force / (kPi * d * d
 RunOutcome run_outcome(const History& h) {
     RunOutcome o;
     o.stop_reason = h.stop_reason;
-    // After the peak, a load under half of it: the grain has failed (the run's escape guard
-    // stops watching at the same share, solver/run/run.cpp).
-    constexpr double kDropShare = 0.5;
     bool dropped = false;
+    double running_peak = 0;
+    for (const SeriesRow& row : h.series) {  // the drift the escape guard watched
+        running_peak = std::max(running_peak, row.force[h.top_wall]);
+        if (row.force[h.top_wall] < kLoadDropShare * running_peak) break;
+        o.max_drift = std::max(o.max_drift, std::hypot(row.drift_x, row.drift_y));
+    }
     if (!h.series.empty()) {
         const int pr = h.peak_row();
         const double peak = h.series[pr].force[h.top_wall];
         for (std::size_t k = pr; k < h.series.size(); ++k)
-            dropped = dropped || h.series[k].force[h.top_wall] < kDropShare * peak;
+            dropped = dropped || h.series[k].force[h.top_wall] < kLoadDropShare * peak;
         if (o.stop_reason.empty()) {
             // Format 2 recorded no stop reason: a last load under half the peak is a drop
             // (every stop_load_fraction the shipped cases used is at most 0.5), else the cap.
-            o.stop_reason = h.series.back().force[h.top_wall] < kDropShare * peak ? "load_drop"
-                                                                                  : "max_travel";
+            o.stop_reason = h.series.back().force[h.top_wall] < kLoadDropShare * peak
+                                ? "load_drop"
+                                : "max_travel";
             o.inferred = true;
         }
     }

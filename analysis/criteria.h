@@ -80,6 +80,9 @@ struct RunOutcome {
     /// load had fallen below half the peak.
     bool broke = false;
     int main_fragments = 0;   ///< at the end, >= 5% of the mass each
+    /// The grain centroid's largest drift before the load first fell below kLoadDropShare of
+    /// its peak so far: what the escape guard watched [m] (0 in format 2 files).
+    double max_drift = 0;
     std::string text;         ///< one line for a reader
 };
 RunOutcome run_outcome(const History& h);

@@ -10,7 +10,8 @@ namespace fragkit {
 
 struct Material {
     LinearContact::Params contact;       ///< ball-ball linear part
-    LinearContact::Params wall_contact;  ///< ball-wall contacts
+    /// Ball-wall contacts' stiffness; their friction is each wall's own (WallDef::friction).
+    LinearContact::Params wall_contact;
     ParallelBond::Params bond;
 };
 

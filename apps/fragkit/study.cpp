@@ -95,7 +95,7 @@ struct Row {
     int walls = 0, seed = 0, seed_index = 0;
     double peak = 0, travel = 0;
     std::string stop;         ///< how the run ended (History::stop_reason)
-    bool broke = false;       ///< run_outcome: the grain failed (a strength to report)
+    bool broke = false;       ///< run_outcome: the grain failed, so its peak is a strength
     double drift_at_peak = 0; ///< grain centroid drift at the peak [m]
     double max_drift = 0;     ///< the largest before the load first fell to half its peak [m]
     int main_fragments = 0, tensile = 0, shear = 0;
@@ -117,9 +117,6 @@ struct Row {
 // prefix in CriteriaReport, and the column's.
 const std::vector<std::pair<std::string, std::string>> kScored = {
     {"Brazilian 2P", "brazilian"}, {"Tsoungui", "tsoungui"}, {"Sukumaran", "sukumaran"}};
-
-// A run gives a strength only if its load dropped: the grain broke.
-bool broke(const Row& r) { return r.broke; }
 
 std::string stop_text(const Row& r) {
     char b[96];
@@ -311,12 +308,7 @@ void study_command(const StudyArgs& a) {
             r.stop = outcome.stop_reason + (outcome.inferred ? " (inferred)" : "");
             r.broke = outcome.broke;
             r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
-            double running_peak = 0;
-            for (const SeriesRow& row : h.series) {
-                running_peak = std::max(running_peak, row.force[h.top_wall]);
-                if (row.force[h.top_wall] < 0.5 * running_peak) break;
-                r.max_drift = std::max(r.max_drift, std::hypot(row.drift_x, row.drift_y));
-            }
+            r.max_drift = outcome.max_drift;
             const Instant end = resolve_instant(h, "end");
             const FragmentReport f = fragments(h, end, FragmentParams{0.05, false});
             r.main_fragments = f.main_fragments;
@@ -377,7 +369,7 @@ void study_command(const StudyArgs& a) {
     for (const auto& [name, members] : series) {
         std::vector<Curve> curves;
         for (const Row* r : members)
-            if (!r->curve.travel_mm.empty() && broke(*r)) curves.push_back(r->curve);
+            if (!r->curve.travel_mm.empty() && r->broke) curves.push_back(r->curve);
         if (curves.empty()) continue;
         std::string file = "chart_" + name + ".png";
         for (char& ch : file) if (ch == ' ' || ch == ':' || ch == ',') ch = '_';
@@ -392,7 +384,7 @@ void study_command(const StudyArgs& a) {
     std::map<std::string, std::vector<double>> peaks_of;
     // Only runs whose load dropped give a strength: an escape or a run that reached its travel
     // cap without a drop is reported as such and kept out of the statistics and findings.
-    for (const Row& r : rows) if (r.peak > 0 && broke(r)) peaks_of[r.base].push_back(r.peak);
+    for (const Row& r : rows) if (r.peak > 0 && r.broke) peaks_of[r.base].push_back(r.peak);
     std::map<std::string, std::string> weibull_chart;
     if (a.seeds > 1) {
         for (const auto& [base, peaks] : peaks_of) {
@@ -534,7 +526,7 @@ void study_command(const StudyArgs& a) {
         for (const Row* r : members) {
             const auto& pk = peaks_of[r->base];
             // A run that did not end in a load drop has no strength to show.
-            std::string peak = broke(*r) ? cell(r->peak / 1e3, "%.2f")
+            std::string peak = r->broke ? cell(r->peak / 1e3, "%.2f")
                                          : "(" + cell(r->peak / 1e3, "%.2f") + ", not a strength)";
             if (a.seeds > 1 && !pk.empty())
                 peak = cell(mean_of(pk) / 1e3, "%.2f") + " &plusmn; " + cell(sd_of(pk) / 1e3, "%.2f") +
@@ -548,7 +540,7 @@ void study_command(const StudyArgs& a) {
         if (chart_of.count(name)) html << "<img src=\"" << chart_of[name] << "\" alt=\"" << html_escape(name) << "\">\n";
         std::string left_out;
         for (const Row* r : members)
-            if (!broke(*r)) left_out += (left_out.empty() ? "" : ", ") + r->name + " (" + stop_text(*r) + ")";
+            if (!r->broke) left_out += (left_out.empty() ? "" : ", ") + r->name + " (" + stop_text(*r) + ")";
         if (!left_out.empty())
             html << "<p>Left out of the chart and the findings: " << html_escape(left_out) << ".</p>\n";
     }
@@ -611,7 +603,7 @@ void study_command(const StudyArgs& a) {
     for (const Row& r : rows)
         if (!r.crack_end.empty())
             html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode)
-                 << (broke(r) ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
+                 << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_end << "\"></div>\n";
     html << "</body></html>\n";
     const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},

@@ -27,6 +27,11 @@ inline constexpr int kHistoryFormatVersion = 3;
 inline constexpr int kOldestHistoryFormat = 2;
 inline constexpr const char* kFragkitVersion = "0.4.0";  // 0.4: wall friction, escape guard
 
+/// After the peak, a top-wall load under this share of it is a load drop: the grain has
+/// failed. The run's escape guard watches until then (solver/run/run.cpp) and the post-run
+/// outcome counts a run as broken from then on (analysis/criteria.cpp, run_outcome).
+inline constexpr double kLoadDropShare = 0.5;
+
 /// A history that cannot be read: names the file and what is wrong.
 class HistoryError : public std::runtime_error {
 public:

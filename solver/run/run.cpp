@@ -18,9 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The escape guard applies until the load first falls below this share of its peak.
-constexpr double kEscapeWatchUntil = 0.5;
-
 double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -441,7 +438,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         // The guard watches until the load has fallen to half its peak: before that a grain
         // that moves as a whole is sliding out, not breaking (frictionless convex walls leave
         // it in unstable equilibrium sideways, mission.md).
-        if (loop.peak >= c.run.min_peak_load && load < kEscapeWatchUntil * loop.peak) loop.dropped = true;
+        if (loop.peak >= c.run.min_peak_load && load < kLoadDropShare * loop.peak) loop.dropped = true;
         if (!loop.dropped) loop.max_drift = std::max(loop.max_drift, drift);
         const double drift_limit = c.run.escape_drift_fraction * c.packing.diameter;
         bool done = false;
