@@ -1,5 +1,6 @@
 find_package(CGAL REQUIRED)
 add_library(fragkit_analysis STATIC
+  crack_data_io.cpp
   crack_modes.cpp
   criteria.cpp
   fragments.cpp

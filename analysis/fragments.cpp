@@ -8,34 +8,6 @@
 
 namespace fragkit {
 
-std::vector<int> connected_components(int n, const std::vector<int>& bond_i,
-                                      const std::vector<int>& bond_j,
-                                      const std::vector<std::uint8_t>& intact, int* out_count) {
-    std::vector<int> parent(n), size(n, 1);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];  // path halving
-        return a;
-    };
-    for (std::size_t b = 0; b < bond_i.size(); ++b) {
-        if (!intact[b]) continue;
-        int a = find(bond_i[b]), c = find(bond_j[b]);
-        if (a == c) continue;
-        if (size[a] < size[c]) std::swap(a, c);
-        parent[c] = a;
-        size[a] += size[c];
-    }
-    std::vector<int> label(n, -1), root_label(n, -1);
-    int count = 0;
-    for (int k = 0; k < n; ++k) {
-        const int r = find(k);
-        if (root_label[r] < 0) root_label[r] = count++;
-        label[k] = root_label[r];
-    }
-    if (out_count) *out_count = count;
-    return label;
-}
-
 std::vector<double> ball_damage(const History& h, const std::vector<std::uint8_t>& intact) {
     std::vector<int> bonds_of(h.balls(), 0), broken_of(h.balls(), 0);
     for (int b = 0; b < h.bonds(); ++b)

@@ -1,11 +1,11 @@
-// Fragments: connected components of the graph of intact bonds (union-find with path halving
-// and union by size; Tarjan 1975, "Efficiency of a good but not linear set union algorithm").
+// Fragments: connected components of the graph of intact bonds (solver/components.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "analysis/instant.h"
+#include "solver/components.h"
 
 namespace fragkit {
 
@@ -41,12 +41,6 @@ struct FragmentReport {
     /// of that size or smaller), ascending in size.
     std::vector<std::pair<double, double>> passing;
 };
-
-/// Components of the bond graph for `intact` (one flag per bond) over `n` balls; returns
-/// each ball's component root label, labels numbered from 0 in order of first ball.
-std::vector<int> connected_components(int n, const std::vector<int>& bond_i,
-                                      const std::vector<int>& bond_j,
-                                      const std::vector<std::uint8_t>& intact, int* out_count);
 
 FragmentReport fragments(const History& h, const Instant& at, const FragmentParams& p = {});
 

@@ -1,9 +1,54 @@
 #include "instant.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
+#include "solver/components.h"
+
 namespace fragkit {
+
+double separation_time(const History& h) {
+    const int peak = h.peak_row();
+    if (peak < 0 || h.events.empty()) return -1;
+    std::vector<const BondBreakEvent*> order;
+    for (const BondBreakEvent& e : h.events) order.push_back(&e);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const BondBreakEvent* a, const BondBreakEvent* b) { return a->time < b->time; });
+    std::vector<std::uint8_t> intact(h.bonds(), 1);
+    std::size_t next = 0;
+    for (std::size_t r = peak; r < h.series.size(); ++r) {
+        const double t = h.series[r].time;
+        const std::size_t before = next;
+        while (next < order.size() && order[next]->time <= t) intact[order[next++]->bond] = 0;
+        if (next == before && r != static_cast<std::size_t>(peak)) continue;  // nothing new broke
+        if (second_piece_share(h.bond_i, h.bond_j, intact, h.mass) >= kSeparatedShare) return t;
+    }
+    return -1;
+}
+
+namespace {
+
+// Intact flags from the break events up to t; positions from the nearest snapshot.
+Instant at_time(const History& h, double t, const std::string& label) {
+    Instant in;
+    in.label = label;
+    const Snapshot* nearest = &h.snapshots.front();
+    for (const Snapshot& s : h.snapshots)
+        if (std::abs(s.time - t) < std::abs(nearest->time - t)) nearest = &s;
+    in.positions = nearest;
+    in.time = t;
+    in.step = nearest->step;
+    in.load = nearest->load;
+    in.travel = nearest->travel;
+    in.intact.assign(h.bonds(), 1);
+    for (const BondBreakEvent& e : h.events)
+        if (e.time <= t) in.intact[e.bond] = 0;
+    return in;
+}
+
+}  // namespace
 
 Instant resolve_instant(const History& h, const std::string& spec) {
     auto fail = [&](const std::string& why) -> Instant {
@@ -21,6 +66,22 @@ Instant resolve_instant(const History& h, const std::string& spec) {
         in.intact = s.intact;
         return in;
     };
+    if (spec == "judge") {
+        if (const Snapshot* s = h.snapshot("separated")) {
+            from_snapshot(*s);
+            in.label = "judge: separated";
+            return in;
+        }
+        const double t = separation_time(h);
+        if (t < 0) {
+            from_snapshot(h.snapshots.back());
+            in.label = "judge: end, not separated";
+            return in;
+        }
+        char label[64];
+        std::snprintf(label, sizeof label, "judge: separated at t=%.6g", t);
+        return at_time(h, t, label);
+    }
     if (spec == "peak" || spec == "end" || spec == "start") {
         if (const Snapshot* s = h.snapshot(spec)) return from_snapshot(*s);
         if (spec == "end") return from_snapshot(h.snapshots.back());
@@ -41,25 +102,14 @@ Instant resolve_instant(const History& h, const std::string& spec) {
     char* end = nullptr;
     const double t = std::strtod(number.c_str(), &end);
     if (number.empty() || *end != '\0' || !std::isfinite(t))
-        fail("expected peak, end, start, snapshot N, or a time in seconds");
+        fail("expected judge, peak, end, start, snapshot N, or a time in seconds");
     const double t0 = h.snapshots.front().time;
     const double t1 = h.series.empty() ? h.snapshots.back().time
                                        : std::max(h.series.back().time, h.snapshots.back().time);
     if (t < t0 || t > t1)
         fail("outside the run, which spans " + std::to_string(t0) + " to " + std::to_string(t1) +
              " s");
-    const Snapshot* nearest = &h.snapshots.front();
-    for (const Snapshot& s : h.snapshots)
-        if (std::abs(s.time - t) < std::abs(nearest->time - t)) nearest = &s;
-    in.positions = nearest;
-    in.time = t;
-    in.step = nearest->step;
-    in.load = nearest->load;
-    in.travel = nearest->travel;
-    in.intact.assign(h.bonds(), 1);
-    for (const BondBreakEvent& e : h.events)
-        if (e.time <= t) in.intact[e.bond] = 0;
-    return in;
+    return at_time(h, t, spec);
 }
 
 }  // namespace fragkit

@@ -17,10 +17,20 @@ struct Instant {
     std::vector<std::uint8_t> intact;      ///< per bond, at `time`
 };
 
+/// "judge": the instant to judge a crack pattern at, the first after the peak at which the
+/// pieces have separated (the second-largest intact-bond piece holds kSeparatedShare of the
+/// mass): the run's "separated" snapshot where it has one, else the first time-series sample
+/// after the peak at which the break events have split it so (positions from the nearest
+/// snapshot), else the end. Instant::label then says which ("judge: separated", "judge:
+/// separated at t=...", "judge: end, not separated").
 /// "peak", "end", "snapshot N", or a time in seconds ("0.05", "t=0.05"). At a snapshot the
 /// intact flags are the snapshot's own; at any other time they are the installed bonds minus
 /// those whose break event came before it, and positions come from the nearest snapshot.
 /// Throws HistoryError for an instant the run does not have.
 Instant resolve_instant(const History& h, const std::string& spec);
+
+/// The time of the first sample after the peak at which the break events have separated the
+/// pieces (see "judge"), or a negative value if they never do.
+double separation_time(const History& h);
 
 }  // namespace fragkit

@@ -6,6 +6,7 @@
 #include <vtkActor2D.h>
 #include <vtkAxis.h>
 #include <vtkCamera.h>
+#include <vtkCellData.h>
 #include <vtkCellArray.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
@@ -371,6 +372,143 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     win->SetNumberOfLayers(2);
     win->AddRenderer(base);
     win->AddRenderer(top);
+    win->Render();
+    return grab(win);
+}
+
+Image render_trace_map(const CrackData& data, const CrackReport& rep, const TraceMapOptions& o) {
+    const double R = data.radius, cx = data.centre_x, cy = data.centre_y;
+    const int fs = std::max(12, std::min(o.width, o.height) / 42);
+    // The grain fills the picture's height below the title and above the legend.
+    const double px_per_m = (o.height - 8.0 * fs) / (2.3 * R);
+    const double ox = o.width / 2.0, oy = o.height / 2.0;
+    auto to_px = [&](double x, double y) -> std::array<double, 2> {
+        return {ox + (x - cx) * px_per_m, oy + (y - cy) * px_per_m};
+    };
+    // Cells of 1 mm; each shaded by the broken share of the bonds within a 3 mm square.
+    constexpr double kCell = 1e-3;
+    constexpr int kHalf = 1;  // cells each side: a 3-cell (3 mm) window
+    constexpr double kDark = 0.3;
+    const int nc = static_cast<int>(std::ceil(2 * R / kCell)) + 2;
+    std::vector<int> tot(nc * nc, 0), brk(nc * nc, 0);
+    auto cell_of = [&](double v, double c0) { return static_cast<int>(std::floor((v - c0 + R) / kCell)) + 1; };
+    for (int b = 0; b < data.bonds(); ++b) {
+        const int i = cell_of(data.bond_x[b], cx), j = cell_of(data.bond_y[b], cy);
+        if (i < 0 || j < 0 || i >= nc || j >= nc) continue;
+        ++tot[j * nc + i];
+        brk[j * nc + i] += data.broken[b];
+    }
+    vtkNew<vtkPoints> pts;
+    vtkNew<vtkCellArray> quads;
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetNumberOfComponents(3);
+    for (int j = 0; j < nc; ++j)
+        for (int i = 0; i < nc; ++i) {
+            int t = 0, k = 0;
+            for (int dj = -kHalf; dj <= kHalf; ++dj)
+                for (int di = -kHalf; di <= kHalf; ++di) {
+                    const int ii = i + di, jj = j + dj;
+                    if (ii < 0 || jj < 0 || ii >= nc || jj >= nc) continue;
+                    t += tot[jj * nc + ii];
+                    k += brk[jj * nc + ii];
+                }
+            if (tot[j * nc + i] == 0 && t < 3) continue;  // outside the grain
+            const double x0 = cx - R + (i - 1) * kCell, y0 = cy - R + (j - 1) * kCell;
+            const double share = t ? std::min(1.0, double(k) / t / kDark) : 0;
+            const std::array<double, 3> lo{232, 232, 228}, hi{120, 0, 10};
+            unsigned char c[3];
+            for (int q = 0; q < 3; ++q) c[q] = static_cast<unsigned char>(lo[q] + (hi[q] - lo[q]) * share);
+            vtkIdType ids[4];
+            for (int q = 0; q < 4; ++q) {
+                const auto p = to_px(x0 + kCell * (q == 1 || q == 2), y0 + kCell * (q >= 2));
+                ids[q] = pts->InsertNextPoint(p[0], p[1], 0);
+            }
+            quads->InsertNextCell(4, ids);
+            rgb->InsertNextTypedTuple(c);
+        }
+    vtkNew<vtkPolyData> map;
+    map->SetPoints(pts);
+    map->SetPolys(quads);
+    map->GetCellData()->SetScalars(rgb);
+    vtkNew<vtkPolyDataMapper2D> mapper;
+    mapper->SetInputData(map);
+    mapper->SetColorModeToDirectScalars();
+    mapper->SetScalarModeToUseCellData();
+    vtkNew<vtkActor2D> map_actor;
+    map_actor->SetMapper(mapper);
+
+    // The map on the bottom layer, the lines and text above it.
+    vtkNew<vtkRenderer> base, ren;
+    base->SetBackground(1, 1, 1);
+    base->AddViewProp(map_actor);
+    ren->SetLayer(1);
+    // The rim, the contacts (a bar across each, as the walls touch it) and their angles.
+    std::vector<std::array<double, 2>> rim;
+    for (int k = 0; k <= 180; ++k)
+        rim.push_back(to_px(cx + R * std::cos(2 * kPi * k / 180), cy + R * std::sin(2 * kPi * k / 180)));
+    ren->AddViewProp(overlay(rim, false, {60, 60, 60}, 1.5));
+    for (double a : data.contact_angles_deg) {
+        const double th = a * kPi / 180, ux = std::cos(th), uy = std::sin(th);
+        const double w = 0.12 * R, off = 1.04 * R;
+        ren->AddViewProp(overlay({to_px(cx + off * ux - w * uy, cy + off * uy + w * ux),
+                                  to_px(cx + off * ux + w * uy, cy + off * uy - w * ux)},
+                                 false, palette::kWall, 6));
+        const auto p = to_px(cx + 1.13 * R * ux, cy + 1.13 * R * uy);
+        char b[16];
+        std::snprintf(b, sizeof b, "%g", a);
+        ren->AddViewProp(text(b, static_cast<int>(p[0] - fs / 2), static_cast<int>(p[1] - fs / 3), fs * 3 / 4,
+                              palette::kWall));
+    }
+    // Traces: numbered polylines in distinct colours.
+    const std::array<std::array<int, 3>, 6> kTraceColours{
+        {{0, 90, 220}, {0, 160, 90}, {230, 140, 0}, {150, 40, 200}, {0, 170, 200}, {200, 0, 140}}};
+    // The traces the label rests on, bold and numbered; the other traces thin and grey.
+    if (o.traces)
+        for (int pass = 0; pass < 2; ++pass)
+            for (std::size_t k = 0, shown = 0; k < rep.traces.size(); ++k) {
+                const bool used = std::find(rep.used.begin(), rep.used.end(), int(k)) != rep.used.end();
+                if (used != (pass == 1)) continue;
+                std::vector<std::array<double, 2>> line;
+                for (const TracePoint& p : rep.traces[k].path) line.push_back(to_px(p.x, p.y));
+                if (line.size() < 2) continue;
+                if (!used) {
+                    ren->AddViewProp(overlay(line, false, {90, 90, 110}, 1.5));
+                    continue;
+                }
+                const auto& col = kTraceColours[shown++ % kTraceColours.size()];
+                ren->AddViewProp(overlay(line, false, col, 4));
+                const auto& e = line.back();
+                ren->AddViewProp(text(std::to_string(shown), static_cast<int>(e[0] + fs / 3), static_cast<int>(e[1]), fs, col));
+            }
+    // Title and legend.
+    std::string title = o.title;
+    if (title.empty()) title = data.case_name + "  |  " + data.instant;
+    ren->AddViewProp(text(title, fs / 2, o.height - fs - fs / 2, fs));
+    if (o.traces) {
+        ren->AddViewProp(text(full_label(rep), fs / 2, o.height - 2 * fs - fs, fs, {0, 60, 160}));
+    }
+    std::string frag = "main fragments (>= 5%): " + std::to_string(rep.main_fragments);
+    if (!rep.main_fractions.empty()) {
+        frag += " (";
+        for (std::size_t k = 0; k < rep.main_fractions.size() && k < 6; ++k) {
+            char b[16];
+            std::snprintf(b, sizeof b, "%s%.0f%%", k ? ", " : "", 100 * rep.main_fractions[k]);
+            frag += b;
+        }
+        frag += rep.main_fractions.size() > 6 ? ", ...)" : ")";
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "reference positions; shade: broken share within 1.5 mm (dark: %.0f%%+); %d broken",
+                  100 * kDark, rep.broken);
+    ren->AddViewProp(text(buf, fs / 2, fs / 2 + 3 * fs / 2, fs * 4 / 5));
+    ren->AddViewProp(text(frag + (o.traces ? "; lines: the traces (bold: the label's)" : ""), fs / 2, fs / 2, fs * 4 / 5));
+    const double bar = 0.01 * px_per_m, bx = o.width - bar - 2 * fs, by = 3.2 * fs;
+    ren->AddViewProp(overlay({{bx, by}, {bx + bar, by}, {bx + bar, by + fs / 3.0}, {bx, by + fs / 3.0}}, true, {0, 0, 0}));
+    ren->AddViewProp(text("10 mm", static_cast<int>(bx + bar / 2 - fs), static_cast<int>(by + fs / 2), fs * 4 / 5));
+    auto win = make_window(o.width, o.height);
+    win->SetNumberOfLayers(2);
+    win->AddRenderer(base);
+    win->AddRenderer(ren);
     win->Render();
     return grab(win);
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/crack_modes.h"
 #include "analysis/fragments.h"
 
 namespace fragkit {
@@ -46,6 +47,18 @@ struct CrackImageOptions {
 /// loading walls, a title, a legend and a 10 mm scale bar.
 Image render_crack(const History& h, const Instant& at, const FragmentReport& frags,
                    const CrackImageOptions& o = {});
+
+struct TraceMapOptions {
+    int width = 1000, height = 1000;
+    bool traces = true;  ///< false: the damage map and the contacts only (for labelling by eye)
+    std::string title;   ///< empty: case, instant, label
+};
+
+/// The classifier's view of a grain, to check its label by eye: the loading plane in the
+/// reference configuration, each 1 mm cell shaded by the share of broken bonds within 1.5 mm
+/// of it (white none, dark red 30% or more), the contacts, the main fragments' shares, and
+/// the traces the classifier found (numbered polylines) with its label in the title.
+Image render_trace_map(const CrackData& data, const CrackReport& report, const TraceMapOptions& o = {});
 
 struct Curve {
     std::string name;

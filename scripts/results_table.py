@@ -55,7 +55,7 @@ def stop(r):
 def study_table(results):
     rows = rows_of(results)
     out = ["| case | walls | contact | how it ended | peak (kN) | travel at peak (mm) | "
-           "drift at peak (mm) | main fragments | crack mode | broken tensile / shear |",
+           "drift at peak (mm) | main fragments (judged) | crack mode (judged) | broken tensile / shear |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for n in ordered(rows):
         r = rows[n]
@@ -64,7 +64,7 @@ def study_table(results):
             peak = f"({peak}: not a strength)"
         out.append(f"| {n} | {r['walls']} | {r['contact']} | {stop(r)} | {peak} | "
                    f"{float(r['travel_at_peak_mm']):.3f} | {float(r['drift_at_peak_mm']):.2f} | "
-                   f"{r['main_fragments']} | {r['crack_mode']} | {r['broken_tensile']} / "
+                   f"{r['main_fragments']} | {r.get('crack_mode_detail') or r['crack_mode']} | {r['broken_tensile']} / "
                    f"{r['broken_shear']} |")
     return "\n".join(out)
 

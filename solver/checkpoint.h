@@ -22,8 +22,8 @@ namespace fragkit {
 // 2: per-ball rebuild move limits. 3: reversed sums the default: a format-2 checkpoint of a
 // case without [run] sum_order ran in pair order and would resume in the other, so its
 // history would no longer be the uninterrupted run's. 4: each wall's own friction, and the
-// loop's rigid-motion record (escape guard).
-inline constexpr int kCheckpointVersion = 4;
+// loop's rigid-motion record (escape guard). 5: the loop's separation record.
+inline constexpr int kCheckpointVersion = 5;
 
 class CheckpointError : public std::runtime_error {
 public:

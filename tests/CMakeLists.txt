@@ -19,6 +19,7 @@ add_executable(fragkit_tests
   run/interop_test.cpp
   run/reliability_test.cpp
   analysis/analysis_test.cpp
+  analysis/modes_test.cpp
 )
 if(TARGET fragkit_render)
   target_sources(fragkit_tests PRIVATE render/render_test.cpp)

@@ -3,8 +3,10 @@
 //   fragkit classify RUN.h5 [--at INSTANT] [--json]
 //   fragkit criteria RUN.h5 [--strength PA] [--json]
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "analysis/crack_data_io.h"
 #include "analysis/crack_modes.h"
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
@@ -18,8 +20,9 @@ using nlohmann::json;
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 struct Args {
-    std::string history, at = "end";
+    std::string history, at = "judge";
     double min_fraction = 0.05, strength = 0;
+    std::string save_data;
     bool json = false, csv = false;
 };
 
@@ -98,34 +101,58 @@ void fragments_command(const Args& a) {
     }
 }
 
+json trace_json(const Trace& t) {
+    json path = json::array();
+    for (const TracePoint& p : t.path) path.push_back({p.x, p.y});
+    auto contact = [](int c) { return c < 0 ? json() : json(c); };
+    return {{"kind", t.kind},
+            {"from_contact", t.from},
+            {"to_contact", t.to < 0 ? json() : json(t.to)},
+            {"coverage", t.coverage},
+            {"slices", t.slices},
+            {"cracked_slices", t.cracked},
+            {"start_m", {t.start.x, t.start.y}},
+            {"end_m", {t.end.x, t.end.y}},
+            {"length_m", t.length},
+            {"mean_offset_m", t.mean_offset},
+            {"max_offset_m", t.max_offset},
+            {"starts_at_contact", contact(t.starts_at)},
+            {"ends_at_contact", contact(t.ends_at)},
+            {"broken_share", t.broken_share},
+            {"path_m", path}};
+}
+
 json crack_json(const CrackReport& c) {
-    auto seg = [](const SegmentCoverage& s) {
-        return json{{"from_wall", s.from},
-                    {"to_wall", s.to < 0 ? json("centre") : json(s.to)},
-                    {"coverage", s.coverage},
-                    {"cells", s.cells},
-                    {"cracked_cells", s.cracked_cells}};
-    };
-    json chords = json::array(), radii = json::array(), traces = json::array();
-    for (const auto& s : c.chords) chords.push_back(seg(s));
-    for (const auto& s : c.radii) radii.push_back(seg(s));
-    for (const auto& s : c.traces) traces.push_back(seg(s));
+    json candidates = json::array(), traces = json::array();
+    for (const Trace& t : c.candidates) {
+        json j = trace_json(t);
+        j.erase("path_m");
+        candidates.push_back(j);
+    }
+    for (const Trace& t : c.traces) traces.push_back(trace_json(t));
     return {{"label", c.label},
+            {"secondary", c.secondary},
             {"margin", c.margin},
-            {"reason", c.reason},
-            {"grain_centre_m", vec(c.centre)},
+            {"rule", c.rule},
+            {"bridged", c.bridged},
+            {"instant", c.instant},
+            {"grain_centre_m", {c.centre_x, c.centre_y}},
             {"grain_radius_m", c.radius},
             {"contact_angles_deg", c.contact_angles_deg},
-            {"chord_coverage", chords},
-            {"radial_coverage", radii},
-            {"crack_traces", traces},
+            {"traces", traces},
+            {"candidates", candidates},
             {"ring_share", c.ring_share},
+            {"contact_share", c.contact_share},
+            {"broken_share_of_bonds", c.broken_share_of_bonds},
+            {"dark_share", c.dark_share},
+            {"rim_dark_share", c.rim_dark_share},
             {"broken_bonds", c.broken},
             {"broken_tensile", c.broken_tensile},
             {"broken_shear", c.broken_shear},
             {"broken_unspecified", c.broken_unspecified},
             {"orientation_histogram_15deg", c.orientation_histogram},
             {"main_fragments", c.main_fragments},
+            {"main_fragment_fractions", c.main_fractions},
             {"largest_mass_fraction", c.largest_fraction}};
 }
 
@@ -134,22 +161,49 @@ void classify_command(const Args& a) {
     Instant at;
     if (!load("classify", a, h, at)) return;
     const FragmentReport f = fragments(h, at, FragmentParams{a.min_fraction, false});
-    const CrackReport c = classify(h, at, f);
+    const CrackData data = crack_data(h, at, f);
+    const CrackReport c = classify(data);
+    if (!a.save_data.empty()) {
+        try {
+            const std::filesystem::path dir(a.save_data);
+            std::fprintf(stderr, "fragkit classify: wrote %s\n",
+                         write_crack_data(data, dir.parent_path().string(), dir.filename().string()).c_str());
+        } catch (const CrackDataError& e) {
+            std::fprintf(stderr, "fragkit classify: %s\n", e.what());
+            set_exit_code(1);
+            return;
+        }
+    }
     if (a.json) {
         std::printf("%s\n", crack_json(c).dump(2).c_str());
         return;
     }
-    std::printf("%s at %s: %s (margin %+.2f): %s\n", h.case_name.c_str(), a.at.c_str(),
-                c.label.c_str(), c.margin, c.reason.c_str());
-    for (const auto& s : c.chords)
-        std::printf("  chord %g -> %g deg: coverage %.2f\n", c.contact_angles_deg[s.from],
-                    c.contact_angles_deg[s.to], s.coverage);
-    for (const auto& s : c.radii)
-        std::printf("  radius from %g deg: coverage %.2f\n", c.contact_angles_deg[s.from], s.coverage);
-    std::printf("  broken %d (tensile %d, shear %d, mode not recorded %d), ring share %.2f, main "
-                "fragments %d, largest %.1f%%\n",
-                c.broken, c.broken_tensile, c.broken_shear, c.broken_unspecified, c.ring_share, c.main_fragments,
-                100 * c.largest_fraction);
+    std::printf("%s at %s: %s (margin %+.2f): %s\n", h.case_name.c_str(), at.label.c_str(),
+                full_label(c).c_str(), c.margin, c.rule.c_str());
+    if (c.bridged)
+        std::printf("  bridged: the crack runs through but the grain is still one main piece "
+                    "(%.1f%% of the mass)\n", 100 * c.largest_fraction);
+    auto name = [&](const Trace& t) {
+        char b[96];
+        if (t.kind == "chord")
+            std::snprintf(b, sizeof b, "chord %g -> %g deg", c.contact_angles_deg[t.from], c.contact_angles_deg[t.to]);
+        else
+            std::snprintf(b, sizeof b, "%s from %g deg", t.kind.c_str(), c.contact_angles_deg[t.from]);
+        return std::string(b);
+    };
+    for (const Trace& t : c.candidates) {
+        bool traced = false;
+        for (const Trace& k : c.traces) traced |= k.kind == t.kind && k.from == t.from && k.to == t.to;
+        std::printf("  %-28s coverage %.2f%s", name(t).c_str(), t.coverage, traced ? "  CRACK" : "");
+        if (traced)
+            std::printf(" (%.1f mm long, mean offset %.1f mm, %.0f%% of the breaks)", 1e3 * t.length,
+                        1e3 * t.mean_offset, 100 * t.broken_share);
+        std::printf("\n");
+    }
+    std::printf("  broken %d (tensile %d, shear %d, mode not recorded %d), ring share %.2f, "
+                "contact-zone share %.2f, heavily broken area %.2f, main fragments %d, largest %.1f%%\n",
+                c.broken, c.broken_tensile, c.broken_shear, c.broken_unspecified, c.ring_share,
+                c.contact_share, c.dark_share, c.main_fragments, 100 * c.largest_fraction);
 }
 
 json criteria_json(const CriteriaReport& r) {
@@ -243,7 +297,7 @@ void add_analysis(CLI::App& app) {
     {
         auto a = std::make_shared<Args>();
         CLI::App* cmd = with_history(app, "fragments", "count fragments (bond-graph components)", a);
-        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
             ->capture_default_str();
         auto* j = cmd->add_flag("--json", a->json, "JSON output");
@@ -253,10 +307,13 @@ void add_analysis(CLI::App& app) {
     {
         auto a = std::make_shared<Args>();
         CLI::App* cmd = with_history(app, "classify", "name the crack pattern, with its evidence", a);
-        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
             ->capture_default_str();
         cmd->add_flag("--json", a->json, "JSON output");
+        cmd->add_option("--save-data", a->save_data,
+                        "also save the classifier's input as DIR/NAME (NAME.txt, and the "
+                        "packing's bonds in DIR/packings/; tests/data/modes/)");
         cmd->callback([a] { classify_command(*a); });
     }
     {

@@ -1,6 +1,7 @@
 // Pictures and ParaView files from a saved history.
 //   fragkit render RUN.h5 [--at INSTANT] -o crack.png [--view axial|oblique]
 //                  [--color fragment|damage] [--size WxH]
+//   fragkit render RUN.h5 --traces|--map [--at INSTANT] -o map.png [--size WxH]
 //   fragkit plot RUN.h5 [RUN2.h5 ...] -o fd.png [--csv FILE] [--title T]
 //   fragkit export RUN.h5 -o DIR/
 #include <chrono>
@@ -14,9 +15,10 @@ namespace fragkit::cli {
 namespace {
 
 struct RenderArgs {
-    std::string history, at = "end", out, view = "axial", color = "fragment", size = "1200x1200";
+    std::string history, at = "judge", out, view = "axial", color = "fragment", size = "1200x1200";
     std::string csv, title;
     std::vector<std::string> histories;
+    bool traces = false, map = false;
 };
 
 bool parse_size(const std::string& s, int& w, int& h) {
@@ -38,9 +40,17 @@ void render_command(const RenderArgs& a) {
         const History h = read_history(a.history);
         const Instant at = resolve_instant(h, a.at);
         const FragmentReport f = fragments(h, at, FragmentParams{0.05, false});
-        write_png(render_crack(h, at, f, o), a.out);
-        std::printf("wrote %s (%dx%d, %s view, %.2f s)\n", a.out.c_str(), o.width, o.height,
-                    o.view.c_str(),
+        if (a.traces || a.map) {
+            TraceMapOptions t;
+            t.width = o.width, t.height = o.height;
+            t.traces = a.traces;
+            const CrackData data = crack_data(h, at, f);
+            write_png(render_trace_map(data, classify(data), t), a.out);
+        } else {
+            write_png(render_crack(h, at, f, o), a.out);
+        }
+        std::printf("wrote %s (%dx%d, %s, %.2f s)\n", a.out.c_str(), o.width, o.height,
+                    a.traces ? "traces" : a.map ? "damage map" : (o.view + " view").c_str(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     } catch (const HistoryError& e) {
         std::fprintf(stderr, "fragkit render: %s\n", e.what());
@@ -96,12 +106,16 @@ void add_render(CLI::App& app) {
         auto a = std::make_shared<RenderArgs>();
         CLI::App* cmd = app.add_subcommand("render", "crack-pattern image of an instant (PNG, headless)");
         cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
-        cmd->add_option("--at", a->at, "peak | end | start | snapshot N | a time in s")->capture_default_str();
+        cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("-o,--out", a->out, "PNG to write")->required();
         cmd->add_option("--view", a->view, "axial | oblique")
             ->check(CLI::IsMember({"axial", "oblique"}))->capture_default_str();
         cmd->add_option("--color", a->color, "fragment | damage")
             ->check(CLI::IsMember({"fragment", "damage"}))->capture_default_str();
+        auto* tr = cmd->add_flag("--traces", a->traces,
+                                 "the classifier's view: damage map in the loading plane, the "
+                                 "traces it found, its label in the title");
+        cmd->add_flag("--map", a->map, "the damage map and contacts alone, no traces or label")->excludes(tr);
         cmd->add_option("--size", a->size, "WxH pixels")->capture_default_str();
         cmd->callback([a] { render_command(*a); });
     }

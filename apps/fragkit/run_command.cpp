@@ -68,6 +68,8 @@ nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
                         {"drift_at_peak_m", s.drift_at_peak},
                         {"max_drift_before_drop_m", s.max_drift},
                         {"final_drift_m", s.final_drift},
+                        {"separated", s.separated},
+                        {"travel_at_separation_m", s.separated ? nlohmann::json(s.travel_at_separation) : nlohmann::json()},
                         {"walls", walls},
                         {"packing", packing_json(s.packing)}};
     if (!s.error.empty()) j["error"] = s.error;
@@ -83,6 +85,11 @@ void print_summary(const RunSummary& s, const std::string& history) {
     std::printf("  peak load %.4g kN at %.4g mm of top-wall travel (stop: %s)\n",
                 s.peak_load / 1e3, s.travel_at_peak * 1e3, s.stop_reason.c_str());
     std::printf("  broken bonds: %d tensile, %d shear\n", s.broken_tensile, s.broken_shear);
+    if (s.separated)
+        std::printf("  the pieces came apart at %.4g mm of travel (snapshot \"separated\")\n",
+                    s.travel_at_separation * 1e3);
+    else
+        std::printf("  the pieces had not come apart by the end (no \"separated\" snapshot)\n");
     std::printf("  grain centroid drift: %.3f mm at the peak, %.3f mm at most before the drop, "
                 "%.3f mm at the end\n",
                 s.drift_at_peak * 1e3, s.max_drift * 1e3, s.final_drift * 1e3);

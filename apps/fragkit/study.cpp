@@ -109,7 +109,9 @@ struct Row {
     };
     std::vector<Prediction> predicted;
     std::string strength_basis;
-    std::string history, crack_peak, crack_end;
+    std::string history, crack_peak, crack_judge, traces;
+    std::string mode_detail;  ///< the label with its secondary patterns and any bridge
+    std::string judged_at;    ///< the instant the mode was judged at (resolve_instant "judge")
     Curve curve;
 };
 
@@ -309,10 +311,14 @@ void study_command(const StudyArgs& a) {
             r.broke = outcome.broke;
             r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
             r.max_drift = outcome.max_drift;
-            const Instant end = resolve_instant(h, "end");
-            const FragmentReport f = fragments(h, end, FragmentParams{0.05, false});
+            const Instant judge = resolve_instant(h, "judge");
+            const FragmentReport f = fragments(h, judge, FragmentParams{0.05, false});
             r.main_fragments = f.main_fragments;
-            r.mode = classify(h, end, f).label;
+            const CrackData data = crack_data(h, judge, f);
+            const CrackReport crack = classify(data);
+            r.mode = crack.label;
+            r.mode_detail = full_label(crack);
+            r.judged_at = judge.label;
             for (const BondBreakEvent& e : h.events) (e.mode == BondState::BrokenTensile ? r.tensile : r.shear)++;
             // sigma_c from the calibration case; that case itself is the reference (its own
             // 2P/(pi D T) would agree with it by construction).
@@ -339,13 +345,18 @@ void study_command(const StudyArgs& a) {
             r.curve = load_curve(h);
             CrackImageOptions o;
             o.width = o.height = 700;
-            for (const char* when : {"peak", "end"}) {
+            for (const char* when : {"peak", "judge"}) {
                 const Instant at = resolve_instant(h, when);
                 const fs::path png = j.dir / (std::string("crack_") + when + ".png");
                 if (!fs::exists(png))
                     write_png(render_crack(h, at, fragments(h, at, FragmentParams{0.05, false}), o), png.string());
-                (std::string(when) == "peak" ? r.crack_peak : r.crack_end) = fs::relative(png, out).string();
+                (std::string(when) == "peak" ? r.crack_peak : r.crack_judge) = fs::relative(png, out).string();
             }
+            const fs::path traces = j.dir / "traces.png";
+            TraceMapOptions to;
+            to.width = to.height = 700;
+            write_png(render_trace_map(data, crack, to), traces.string());
+            r.traces = fs::relative(traces, out).string();
         } catch (const std::exception& e) {
             r.mode = std::string("no result: ") + e.what();
         }
@@ -417,7 +428,7 @@ void study_command(const StudyArgs& a) {
     json table = json::array();
     std::ofstream csv(out / "results.csv");
     csv << "case,series,walls,contact,seed,stop_reason,broke,peak_load_kN,travel_at_peak_mm,"
-           "drift_at_peak_mm,max_drift_before_drop_mm,main_fragments,crack_mode,broken_tensile,broken_shear,"
+           "drift_at_peak_mm,max_drift_before_drop_mm,main_fragments,crack_mode,crack_mode_detail,judged_at,broken_tensile,broken_shear,"
            "tsoungui_sigma_t_over_sigma_c";
     for (const auto& [prefix, column] : kScored) csv << "," << column << "_predicted_kN," << column << "_verdict";
     csv << "\n";
@@ -425,7 +436,8 @@ void study_command(const StudyArgs& a) {
         csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
             << csv_field(r.kind) << "," << r.seed << "," << csv_field(r.stop) << ","
             << (r.broke ? "yes" : "no") << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
-            << r.max_drift * 1e3 << "," << r.main_fragments << "," << csv_field(r.mode) << "," << r.tensile << "," << r.shear
+            << r.max_drift * 1e3 << "," << r.main_fragments << "," << csv_field(r.mode) << "," << csv_field(r.mode_detail) << ","
+            << csv_field(r.judged_at) << "," << r.tensile << "," << r.shear
             << "," << r.tsoungui_ratio;
         json criteria = json::array();
         for (std::size_t k = 0; k < r.predicted.size() && k < kScored.size(); ++k) {
@@ -445,6 +457,7 @@ void study_command(const StudyArgs& a) {
                          {"max_drift_before_drop_m", r.max_drift},
                          {"peak_load_N", r.peak}, {"travel_at_peak_m", r.travel},
                          {"main_fragments", r.main_fragments}, {"crack_mode", r.mode},
+                         {"crack_mode_detail", r.mode_detail}, {"judged_at", r.judged_at},
                          {"broken_tensile", r.tensile}, {"broken_shear", r.shear},
                          {"tsoungui_sigma_t_over_sigma_c", r.tsoungui_ratio},
                          {"criteria", criteria}, {"grain_strength_source", r.strength_basis},
@@ -533,7 +546,7 @@ void study_command(const StudyArgs& a) {
                        " (" + std::to_string(pk.size()) + " of " + std::to_string(a.seeds) + " seeds broke)";
             html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
                  << "</td><td>" << html_escape(stop_text(*r)) << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
-                 << r->main_fragments << "</td><td>" << html_escape(r->mode) << "</td><td>" << r->tensile << " / "
+                 << r->main_fragments << "</td><td>" << html_escape(r->mode_detail.empty() ? r->mode : r->mode_detail) << "</td><td>" << r->tensile << " / "
                  << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td></tr>\n";
         }
         html << "</table>\n";
@@ -599,12 +612,17 @@ void study_command(const StudyArgs& a) {
             html << "<img src=\"criteria_predicted_vs_observed.png\" alt=\"predicted against observed\" style=\"width:60%\">\n";
         }
     }
-    html << "<h2>Crack patterns (peak, end)</h2>\n";
+    html << "<h2>Crack patterns</h2>\n<p>Each case at its peak, at the instant its mode is judged "
+            "(the first after the peak with the pieces apart, else the end: <code>fragkit classify "
+            "--at judge</code>), and the classifier's view of that instant: the damage map in the "
+            "loading plane with the traces its label rests on (<code>fragkit render --traces</code>; "
+            "docs/crack-modes.md).</p>\n";
     for (const Row& r : rows)
-        if (!r.crack_end.empty())
-            html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode)
-                 << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><div class=\"imgs\"><img src=\"" << r.crack_peak
-                 << "\"> <img src=\"" << r.crack_end << "\"></div>\n";
+        if (!r.crack_judge.empty())
+            html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode_detail)
+                 << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><p>judged at "
+                 << html_escape(r.judged_at) << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
+                 << "\"> <img src=\"" << r.crack_judge << "\"> <img src=\"" << r.traces << "\"></div>\n";
     html << "</body></html>\n";
     const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},
                          {"grain_strength_Pa", grain_strength}, {"runs", total}, {"failed", failed.load()},

@@ -361,6 +361,8 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.stop_load_fraction = k.number("stop_load_fraction", r.stop_load_fraction, 0, 1, true);
         r.min_peak_load = k.number("min_peak_load", r.min_peak_load, 0, kInf, false, " [N]");
         r.max_travel = k.number("max_travel", r.max_travel, 0, 1, true, " [m]");
+        r.separation_travel =
+            k.number("separation_travel", r.separation_travel, 0, 1, false, " [m]");
         r.dt = k.number("dt", 0.0, 0, 1, false, " [s]");
         r.dt_location = k.location("dt");
         // Above 1 the estimate's margin is spent (the measured limit is 1.8-2x it, physics.md);

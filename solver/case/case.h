@@ -30,6 +30,9 @@ struct RunControl {
     double stop_load_fraction = 0.5;  ///< stop once the load falls below this x peak [-]
     double min_peak_load = 10.0;      ///< the drop rule applies once the peak exceeds this [N]
     double max_travel = 0.004;        ///< stop at this top-wall travel [m]
+    /// Below the stop load the run goes on until the pieces have separated
+    /// (kSeparatedShare), or for at most this much more top-wall travel [m].
+    double separation_travel = 0.0005;
     double dt = 0;                    ///< time step [s]; 0 = safety_factor x estimate
     std::string dt_location;          ///< where dt was set (FILE:LINE:COLUMN), for later checks
     double safety_factor = 0.8;       ///< [-]

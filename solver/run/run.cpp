@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "solver/checkpoint.h"
+#include "solver/components.h"
 #include "solver/neighbors.h"
 #include "solver/rigid_motion.h"
 
@@ -64,6 +65,12 @@ WallDef place_wall(const LoadingWall& lw, const Particles& balls, int index) {
     return w;
 }
 
+std::vector<std::uint8_t> intact_flags(const Simulation& sim) {
+    std::vector<std::uint8_t> f(sim.bonds.size());
+    for (int b = 0; b < sim.bonds.size(); ++b) f[b] = sim.bonds.state[b] == BondState::Intact;
+    return f;
+}
+
 Snapshot take_snapshot(const Simulation& sim, const char* label, int top) {
     Snapshot s;
     s.label = label;
@@ -72,9 +79,7 @@ Snapshot take_snapshot(const Simulation& sim, const char* label, int top) {
     s.load = sim.walls[top].normal_force();
     s.travel = sim.walls[top].travel();
     s.x = sim.balls.x;
-    s.intact.resize(sim.bonds.size());
-    for (int b = 0; b < sim.bonds.size(); ++b)
-        s.intact[b] = sim.bonds.state[b] == BondState::Intact;
+    s.intact = intact_flags(sim);
     s.wall_points.resize(3, sim.walls.size());
     for (std::size_t w = 0; w < sim.walls.size(); ++w) s.wall_points.col(w) = sim.walls[w].point();
     std::vector<Vec3> pts, forces;
@@ -169,6 +174,11 @@ struct LoopState {
     // move apart and the guard no longer applies).
     double max_drift = 0, drift_at_peak = 0;
     bool dropped = false;
+    // Past the peak the run waits for the pieces to come apart (kSeparatedShare): below the
+    // stop load it goes on until they have, or for run.separation_travel more.
+    bool separated = false, below_stop = false;
+    double travel_at_separation = 0, travel_at_stop_load = 0;
+    std::uint64_t events_checked = 0;  // break events already counted in the last check
     // History sizes at the checkpoint (the peak snapshot is kept apart until the end).
     std::uint64_t series = 0, events = 0, snapshots = 0;
     std::int64_t next_checkpoint = 0;
@@ -440,6 +450,21 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         // it in unstable equilibrium sideways, mission.md).
         if (loop.peak >= c.run.min_peak_load && load < kLoadDropShare * loop.peak) loop.dropped = true;
         if (!loop.dropped) loop.max_drift = std::max(loop.max_drift, drift);
+        const bool past_peak = loop.peak >= c.run.min_peak_load && load < loop.peak;
+        if (past_peak && !loop.separated && sim.events.size() > loop.events_checked) {
+            loop.events_checked = sim.events.size();
+            if (second_piece_share(sim.bonds.i, sim.bonds.j, intact_flags(sim), sim.balls.mass) >=
+                kSeparatedShare) {
+                loop.separated = true;
+                loop.travel_at_separation = travel;
+                hist.snapshots.push_back(take_snapshot(sim, "separated", top));
+            }
+        }
+        const bool below_stop = loop.peak >= c.run.min_peak_load && load < c.run.stop_load_fraction * loop.peak;
+        if (below_stop && !loop.below_stop) {
+            loop.below_stop = true;
+            loop.travel_at_stop_load = travel;
+        }
         const double drift_limit = c.run.escape_drift_fraction * c.packing.diameter;
         bool done = false;
         if (status != kStepOk) {
@@ -459,7 +484,8 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
                           c.packing.diameter * 1e3, travel * 1e3, load / 1e3, sim.events.size());
             sum.message = msg;
             done = true;
-        } else if (loop.peak >= c.run.min_peak_load && load < c.run.stop_load_fraction * loop.peak) {
+        } else if (below_stop && (loop.separated || travel - loop.travel_at_stop_load >=
+                                                          c.run.separation_travel)) {
             sum.stop_reason = "load_drop";
             done = true;
         } else if (travel >= c.run.max_travel) {
@@ -520,6 +546,8 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     sum.mean_unbalanced_loading = loop.ubf_n ? loop.ubf_sum / loop.ubf_n : 0;
     sum.max_unbalanced_loading = loop.max_ubf;
     sum.drift_at_peak = loop.drift_at_peak;
+    sum.separated = loop.separated;
+    sum.travel_at_separation = loop.travel_at_separation;
     sum.max_drift = loop.max_drift;
     if (!hist.series.empty())
         sum.final_drift = std::hypot(hist.series.back().drift_x, hist.series.back().drift_y);

@@ -62,6 +62,10 @@ struct RunSummary {
     /// The grain centroid's drift in the loading plane [m]: at the peak, the largest while the
     /// escape guard watched (until the load fell to half its peak), and at the end.
     double drift_at_peak = 0, max_drift = 0, final_drift = 0;
+    /// Whether the pieces came apart past the peak (kSeparatedShare, the "separated"
+    /// snapshot), and the top wall's travel then [m].
+    bool separated = false;
+    double travel_at_separation = 0;
 };
 
 /// The grain's balls for a case: a packing made here, or the case's packing file, put in

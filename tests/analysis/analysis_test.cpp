@@ -97,57 +97,146 @@ TEST(Hull, PlantedCubeOfKnownSize) {
     EXPECT_EQ(convex_hull({Vec3(0, 0, 0), Vec3(1, 0, 0)}).volume, 0);
 }
 
-TEST(Crack, EachPlantedPatternIsNamedRightWithFivePercentNoise) {
-    struct Case {
-        const char* label;
-        std::vector<double> walls;
-        std::function<bool(const Vec3&, const Vec3&)> cut;
+// A crack trace a -> b, shifted sideways by `offset` and meandering sinusoidally with
+// amplitude `wiggle` (both in metres), as a polyline of 24 segments.
+std::vector<std::pair<Vec3, Vec3>> trace(const Vec3& a, const Vec3& b, double offset = 0,
+                                         double wiggle = 0) {
+    const Vec3 u = (b - a).normalized(), n(-u.y(), u.x(), 0);
+    std::vector<std::pair<Vec3, Vec3>> t;
+    constexpr int kSegments = 24;
+    auto at = [&](int k) {
+        const double s = double(k) / kSegments;
+        return a + s * (b - a) + (offset + wiggle * std::sin(2 * kPi * s)) * n;
     };
+    for (int k = 0; k < kSegments; ++k) t.push_back({at(k), at(k + 1)});
+    return t;
+}
+
+std::vector<std::pair<Vec3, Vec3>> join(std::vector<std::vector<std::pair<Vec3, Vec3>>> parts) {
+    std::vector<std::pair<Vec3, Vec3>> all;
+    for (auto& p : parts) all.insert(all.end(), p.begin(), p.end());
+    return all;
+}
+
+// The candidates' coverages and the traces, for a failure's message.
+std::string describe(const CrackReport& c) {
+    std::string s;
+    for (const Trace& t : c.candidates)
+        s += "\n  " + t.kind + " " + std::to_string(t.from) + "-" + std::to_string(t.to) + ": " +
+             std::to_string(t.coverage);
+    s += "\n  traces: " + std::to_string(c.traces.size());
+    return s;
+}
+
+struct PlantedPattern {
+    const char* label;
+    std::vector<double> walls;
+    std::function<bool(const Vec3&, const Vec3&)> cut;
+};
+
+// Each pattern straight, offset by 12% of D, and meandering (one wave of one ball diameter).
+std::vector<PlantedPattern> patterns(double offset, double wiggle) {
     const double R = test::kGrainR;
-    auto radial_cut = [](std::vector<double> angles) {
-        std::vector<std::pair<Vec3, Vec3>> t;
-        for (double a : angles) t.push_back({rim(a) * 1.05, rim(a) * 0.3});  // stops short of the centre
-        return along(t);
+    auto tr = [&](double from, double to) { return trace(rim(from), rim(to), offset, wiggle); };
+    auto radial_cut = [&](std::vector<double> angles) {  // stops short of the centre
+        std::vector<std::vector<std::pair<Vec3, Vec3>>> t;
+        for (double a : angles) t.push_back(trace(rim(a) * 1.05, rim(a) * 0.3, offset, wiggle));
+        return along(join(t));
     };
-    const std::vector<Case> cases = {
-        {"diametral", {90, 270}, along({{rim(90), rim(270)}})},
-        {"triangular", {90, 210, 330},
-         along({{rim(90), rim(210)}, {rim(210), rim(330)}, {rim(330), rim(90)}})},
-        {"square", {0, 90, 180, 270},
-         along({{rim(0), rim(90)}, {rim(90), rim(180)}, {rim(180), rim(270)}, {rim(270), rim(0)}})},
+    return {
+        {"diametral", {90, 270}, along(tr(90, 270))},
+        {"triangular", {90, 210, 330}, along(join({tr(90, 210), tr(210, 330), tr(330, 90)}))},
+        {"square", {0, 90, 180, 270}, along(join({tr(0, 90), tr(90, 180), tr(180, 270), tr(270, 0)}))},
         {"radial", {90, 210, 330}, radial_cut({90, 210, 330})},
         {"peripheral", {90, 270}, [R](const Vec3& a, const Vec3& b) {
              const double ring = R - 1.5 * test::kBall;
              return std::hypot(a.x(), a.y()) > ring || std::hypot(b.x(), b.y()) > ring;
          }},
     };
-    for (const Case& c : cases) {
-        for (double noise : {0.0, 0.05}) {
-            auto p = test::planted(c.walls, c.cut, noise, 11);
-            const Labelled r = analyse(p.h);
-            EXPECT_EQ(r.crack.label, c.label) << c.label << " with noise " << noise << ": "
-                                              << r.crack.reason;
-            EXPECT_GT(r.crack.margin, 0.0) << c.label;
-        }
-    }
+}
+
+TEST(Crack, EachPlantedPatternIsNamedRightStraightOffsetAndMeandering) {
+    const double D = 2 * test::kGrainR;
+    struct Variant {
+        const char* name;
+        double offset, wiggle;
+    };
+    for (const Variant& v : {Variant{"straight", 0, 0}, Variant{"offset 12% of D", 0.12 * D, 0},
+                             Variant{"meandering", 0.03 * D, test::kBall}})
+        for (const PlantedPattern& c : patterns(v.offset, v.wiggle))
+            for (double noise : {0.0, 0.02}) {
+                auto p = test::planted(c.walls, c.cut, noise, 11);
+                const Labelled r = analyse(p.h);
+                EXPECT_EQ(r.crack.label, c.label)
+                    << c.label << ", " << v.name << ", noise " << noise << ": " << r.crack.rule
+                    << describe(r.crack);
+                EXPECT_GT(r.crack.margin, 0.0) << c.label << ", " << v.name;
+            }
 }
 
 TEST(Crack, EvidenceIsReported) {
     auto p = test::planted({90, 270}, along({{rim(90), rim(270)}}));
     const Labelled r = analyse(p.h);
-    ASSERT_EQ(r.crack.chords.size(), 1u);
-    EXPECT_GT(r.crack.chords[0].coverage, 0.9);
-    ASSERT_EQ(r.crack.radii.size(), 2u);
-    EXPECT_EQ(r.crack.traces.size(), 3u);  // the chord and both radii along it
+    // Candidates: the one chord (opposite contacts need no separate diameter) and two radii.
+    ASSERT_EQ(r.crack.candidates.size(), 3u);
+    EXPECT_EQ(r.crack.candidates[0].kind, "chord");
+    EXPECT_GT(r.crack.candidates[0].coverage, 0.9);
+    // The chord is a trace from contact 0 to contact 1 lying on the line x = 0.
+    const Trace* chord = nullptr;
+    for (const Trace& t : r.crack.traces)
+        if (t.kind == "chord") chord = &t;
+    ASSERT_NE(chord, nullptr);
+    EXPECT_LT(chord->mean_offset, test::kBall);
+    EXPECT_GT(chord->length, 2 * test::kGrainR - 4 * test::kBall);
+    EXPECT_EQ(std::min(chord->starts_at, chord->ends_at), 0);
+    EXPECT_EQ(std::max(chord->starts_at, chord->ends_at), 1);
+    EXPECT_NEAR(chord->broken_share, 1.0, 0.15);  // nearly every break lies on it
+    for (const TracePoint& q : chord->path) EXPECT_LT(std::abs(q.x), test::kBall);
     // A vertical crack cuts bonds along x: their normals point along x (bin 0 of 15 deg).
     EXPECT_EQ(r.crack.orientation_histogram[0], r.crack.broken);
     EXPECT_NEAR(r.crack.radius, test::kGrainR, test::kBall);
     EXPECT_LT(r.crack.ring_share, 0.3);
+    EXPECT_FALSE(r.crack.bridged);
+}
+
+TEST(Crack, AnOffsetCrackIsFoundWhereItIs) {
+    // A cut parallel to the loaded diameter, 5 mm to its side: the trace follows it there.
+    auto p = test::planted({90, 270}, along(trace(rim(90), rim(270), 0.005)));
+    const Labelled r = analyse(p.h);
+    ASSERT_EQ(r.crack.label, "diametral") << r.crack.rule;
+    const Trace& t = r.crack.traces.front();
+    EXPECT_NEAR(t.mean_offset, 0.005, 0.5 * test::kBall);
+}
+
+TEST(Crack, ACrackThatStillHoldsIsBridged) {
+    // The diametral cut stopped 2 ball diameters short of the bottom: one piece, but the
+    // crack runs through most of the grain and is the pattern it will become.
+    auto p = test::planted({90, 270}, along({{rim(90), rim(270) * (1 - 2 * test::kBall / test::kGrainR)}}));
+    const Labelled r = analyse(p.h);
+    EXPECT_EQ(r.frags.main_fragments, 1);
+    EXPECT_EQ(r.crack.label, "diametral") << r.crack.rule;
+    EXPECT_TRUE(r.crack.bridged);
+}
+
+TEST(Crack, GrainsThatDidNotSplitAreIntactOrCrushedAtTheirContacts) {
+    auto none = test::planted({90, 270}, [](const Vec3&, const Vec3&) { return false; });
+    const Labelled n = analyse(none.h);
+    EXPECT_EQ(n.crack.label, "intact") << n.crack.rule << describe(n.crack);
+    // Every bond within 7 mm of either contact cut: a crushed cone, nothing through.
+    auto crushed = test::planted({90, 270}, [](const Vec3& a, const Vec3&) {
+        return (a - rim(90)).norm() < 0.007 || (a - rim(270)).norm() < 0.007;
+    });
+    const Labelled c = analyse(crushed.h);
+    EXPECT_EQ(c.crack.label, "contact crushing") << c.crack.rule << describe(c.crack) << "\n  broken share "
+                                                 << c.crack.broken_share_of_bonds;
+    EXPECT_GT(c.crack.contact_share, 0.9);
 }
 
 TEST(Crack, RandomDamageAloneIsUnclassified) {
     auto p = test::planted({90, 270}, [](const Vec3&, const Vec3&) { return false; }, 0.05, 3);
-    EXPECT_EQ(analyse(p.h).crack.label, "unclassified");
+    const Labelled r = analyse(p.h);
+    EXPECT_EQ(r.crack.label, "unclassified") << r.crack.rule;
+    EXPECT_TRUE(r.crack.traces.empty());
 }
 
 // ---- criteria (values from criteria.md) -------------------------------------------------

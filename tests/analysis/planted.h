@@ -1,5 +1,6 @@
 // Planted fracture histories with known answers, built in memory: a cylinder of balls on a
-// simple cubic lattice (3 mm balls, D = 45 mm, three layers), bonded to its lattice
+// simple cubic lattice (3 mm balls, D = 45 mm, ten layers:
+// 30 mm tall, so that a one-diameter window holds ~30 bonds, as in a study grain's 60), bonded to its lattice
 // neighbours, loaded by walls at given angles, with bonds cut along planted crack lines.
 #pragma once
 
@@ -43,7 +44,7 @@ inline Planted planted(const std::vector<double>& wall_angles,
     h.case_name = "planted";
     std::vector<Vec3> x;
     // Lattice offset by half a spacing so no ball sits on the x or y axis.
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 10; ++k)
         for (int j = -8; j < 8; ++j)
             for (int i = -8; i < 8; ++i) {
                 const Vec3 p((i + 0.5) * kBall, (j + 0.5) * kBall, k * kBall);
@@ -56,7 +57,7 @@ inline Planted planted(const std::vector<double>& wall_angles,
     h.mass = Eigen::VectorXd::Constant(n, 2400 * kPi * kBall * kBall * kBall / 6);
     for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b)
-            if ((x[a] - x[b]).norm() < 1.01 * kBall) {
+            if ((x[a] - x[b]).squaredNorm() < 1.0201 * kBall * kBall) {
                 h.bond_i.push_back(a);
                 h.bond_j.push_back(b);
             }

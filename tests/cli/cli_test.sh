@@ -54,8 +54,27 @@ assert rows[0].startswith("id,balls,mass_kg") and len(rows) == j["fragments_tota
 PY
 check "fragments --json and --csv agree"
 
-"$F" classify "$T/out/run.h5" --at peak --json | $PY -c "import json,sys; j=json.load(sys.stdin); assert j['label'] in ['diametral','triangular','square','radial','peripheral','unclassified']; assert 'chord_coverage' in j"
-check "classify --json carries a label and its evidence"
+"$F" classify "$T/out/run.h5" --at peak --json --save-data "$T/modes/small" > "$T/cls.json"
+"$F" classify "$T/out/run.h5" --json > "$T/cls_judge.json"
+$PY - "$T/cls.json" "$T/cls_judge.json" "$T/modes" <<'PY'
+import json, os, sys
+j = json.load(open(sys.argv[1]))
+labels = ['diametral', 'triangular', 'square', 'radial', 'peripheral', 'contact crushing', 'crushed', 'intact', 'unclassified']
+assert j['label'] in labels and j['rule'] and j['instant'] == 'peak', j['label']
+assert len(j['candidates']) == 3 and all(0 <= c['coverage'] <= 1 for c in j['candidates'])  # a chord, two radii
+for t in j['traces']:
+    assert t['coverage'] >= 0.7 and len(t['path_m']) >= 2 and t['length_m'] > 0
+# The default instant is the judging one, named with the rule that picked it.
+assert json.load(open(sys.argv[2]))['instant'].startswith('judge: ')
+assert os.path.getsize(os.path.join(sys.argv[3], 'small.txt')) > 0
+assert len(os.listdir(os.path.join(sys.argv[3], 'packings'))) == 1
+PY
+check "classify --json carries a label, its traces and the rule; --save-data writes the crack data"
+
+"$F" render "$T/out/run.h5" --traces -o "$T/traces.png" > /dev/null
+"$F" render "$T/out/run.h5" --map -o "$T/map.png" > /dev/null
+[ -s "$T/traces.png" ] && [ -s "$T/map.png" ]
+check "render --traces and --map write the classifier's view"
 
 "$F" criteria "$T/out/run.h5" --json | $PY -c "import json,sys; j=json.load(sys.stdin); assert j['coordination_number']==2; assert any(r['criterion'].startswith('Tsoungui') for r in j['criteria'])"
 check "criteria --json"

@@ -37,7 +37,8 @@ assert j["failed"] == 0 and j["skipped"] == 0
 case = {c["case"]: c for c in j["cases"]}
 for c in j["cases"]:
     assert c["peak_load_N"] > 0 and c["crack_mode"], c
-    for f in ["run.h5", "summary.json", "crack_peak.png", "crack_end.png"]:
+    assert c["judged_at"].startswith("judge: ") and c["crack_mode_detail"].startswith(c["crack_mode"]), c
+    for f in ["run.h5", "summary.json", "crack_peak.png", "crack_judge.png", "traces.png"]:
         assert os.path.getsize(os.path.join(sys.argv[2], "cases", c["case"], f)) > 0, f
 # How each run ended; the escape is no strength: not in the findings, not scored.
 esc = case["diametral_cylinder"]
@@ -54,7 +55,7 @@ import csv
 rows = list(csv.reader(open(os.path.join(sys.argv[2], "results.csv"))))
 assert len(rows) == 5, rows
 assert all(len(r) == len(rows[0]) for r in rows), rows  # fields with commas are quoted
-for col in ["stop_reason", "drift_at_peak_mm", "brazilian_predicted_kN", "tsoungui_verdict"]:
+for col in ["stop_reason", "drift_at_peak_mm", "brazilian_predicted_kN", "tsoungui_verdict", "crack_mode_detail", "judged_at"]:
     assert col in rows[0], rows[0]
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "Brazilian calibration" in html and "diametral: contact type" in html

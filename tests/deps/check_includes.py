@@ -4,13 +4,14 @@ case -> solver -> history -> analysis -> render -> apps (README, "Layout").
 
 Each source file belongs to a module by its folder; each module may include its own files and
 those of the modules listed for it. The vocabulary (solver/types.h, material.h, events.h,
-rigid_motion.h, laws/) is what every module shares without the solver's machinery.
+rigid_motion.h, components.h, laws/) is what every module shares without the solver's machinery.
     check_includes.py SOURCE_DIR"""
 import os
 import re
 import sys
 
-VOCABULARY = {"solver/types.h", "solver/material.h", "solver/events.h", "solver/rigid_motion.h"}
+VOCABULARY = {"solver/types.h", "solver/material.h", "solver/events.h", "solver/rigid_motion.h",
+              "solver/components.h"}
 
 # module -> the modules it may include (besides itself and the vocabulary)
 ALLOWED = {
