@@ -18,11 +18,11 @@ double separation_time(const History& h) {
                      [](const BondBreakEvent* a, const BondBreakEvent* b) { return a->time < b->time; });
     std::vector<std::uint8_t> intact(h.bonds(), 1);
     std::size_t next = 0;
-    for (std::size_t r = peak; r < h.series.size(); ++r) {
+    for (std::size_t r = peak + 1; r < h.series.size(); ++r) {
         const double t = h.series[r].time;
         const std::size_t before = next;
         while (next < order.size() && order[next]->time <= t) intact[order[next++]->bond] = 0;
-        if (next == before && r != static_cast<std::size_t>(peak)) continue;  // nothing new broke
+        if (next == before && r != static_cast<std::size_t>(peak) + 1) continue;  // nothing new broke
         if (second_piece_share(h.bond_i, h.bond_j, intact, h.mass) >= kSeparatedShare) return t;
     }
     return -1;

@@ -5,6 +5,7 @@
     results_table.py friction OUT/friction [--study REPORT/results.csv] [--into FILE --marker NAME]
     results_table.py peer REPORT/results.csv [--into FILE --marker NAME]
     results_table.py criteria REPORT/results.csv [--into FILE --marker NAME]
+    results_table.py modes TEST_OUTPUT [--into FILE --marker NAME]   (scripts/modes-table.sh)
 
 With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
@@ -129,9 +130,17 @@ def criteria_table(results):
     return "\n".join(out)
 
 
+def modes_table(output):
+    """The confusion matrix and disagreements that Modes.TheLabelledRealRuns... printed."""
+    lines = open(output).read().splitlines()
+    start = next(k for k, l in enumerate(lines) if l.startswith("| by eye"))
+    stop = next(k for k in range(start, len(lines)) if lines[k].startswith("["))
+    return "\n".join(lines[start:stop]).strip()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria"])
+    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
     ap.add_argument("--into")
@@ -140,7 +149,8 @@ def main():
     table = {"study": lambda: study_table(a.source),
              "friction": lambda: friction_table(a.source, a.study),
              "peer": lambda: peer_table(a.source),
-             "criteria": lambda: criteria_table(a.source)}[a.kind]()
+             "criteria": lambda: criteria_table(a.source),
+             "modes": lambda: modes_table(a.source)}[a.kind]()
     if not a.into:
         print(table)
         return

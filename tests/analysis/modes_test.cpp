@@ -45,19 +45,21 @@ TEST(Modes, TheLabelledRealRunsAreNamedAsAPersonNamesThem) {
         names.insert(l.label);
         names.insert(r.label);
         if (r.label == l.label) ++agree;
-        else disagreements += "  " + l.file + ": by eye " + l.label + " (" + l.why + "); classifier " +
-                              r.label + " (" + r.rule + ")\n";
+        else disagreements += "- " + l.file + ": by eye `" + l.label + "` (" + l.why + "); the classifier `" +
+                              r.label + "` (" + r.rule + ")\n";
     }
-    std::string table = "by eye \\ classifier";
-    for (const std::string& c : names) table += " | " + c;
-    table += "\n";
+    // Markdown, as docs/crack-modes.md shows it (scripts/modes-table.sh).
+    std::string table = "| by eye \\ classifier |", rule = "|---|";
+    for (const std::string& c : names) table += " " + c + " |", rule += "---|";
+    table += "\n" + rule + "\n";
     for (const std::string& row : names) {
-        table += row;
-        for (const std::string& c : names) table += " | " + std::to_string(confusion[{row, c}]);
+        table += "| " + row + " |";
+        for (const std::string& c : names) table += " " + std::to_string(confusion[{row, c}]) + " |";
         table += "\n";
     }
-    std::printf("%s\nagreement %d of %zu (%.0f%%)\n%s", table.c_str(), agree, set.size(),
-                100.0 * agree / set.size(), disagreements.c_str());
+    std::printf("%s\nAgreement %d of %zu (%.0f%%).%s\n%s\n", table.c_str(), agree, set.size(),
+                100.0 * agree / set.size(), disagreements.empty() ? "" : " Disagreements:",
+                disagreements.c_str());
     EXPECT_GE(agree, 0.9 * set.size()) << disagreements;
 }
 

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <thread>
 
+#include "analysis/instant.h"
 #include "run/small_case.h"
+#include "solver/components.h"
 #include "solver/run/run.h"
 
 namespace fragkit {
@@ -79,6 +81,39 @@ TEST(Run, BrazilianOnASmallGrainPeaksDropsAndWritesItsHistory) {
     EXPECT_LT(h.series.back().force[h.top_wall], 0.5 * s.peak_load);
     // Both walls carry the load: equilibrium of the grain at the peak.
     EXPECT_NEAR(h.series[row].force[1], h.series[row].force[0], 0.1 * s.peak_load);
+}
+
+TEST(Run, PastTheLoadDropTheRunWaitsForThePiecesToSeparate) {
+    auto run = [](const std::string& extra, const std::string& name) {
+        const CaseSpec c = parse_case(test::small_case_text(0.01) + extra, name + ".toml");
+        RunOptions opt;
+        opt.history_path = temp_path(name + ".h5");
+        return run_case(c, opt);
+    };
+    const RunSummary quick = run("separation_travel = 0\n", "sep_quick");
+    const RunSummary waited = run("", "sep_wait");  // the default wait, 0.5 mm
+    const History hq = read_history(temp_path("sep_quick.h5")), hw = read_history(temp_path("sep_wait.h5"));
+    const int top = hw.top_wall;
+    // The same run up to the quick one's stop at the first sample below the stop load.
+    ASSERT_GE(hw.series.size(), hq.series.size());
+    EXPECT_EQ(hw.series[hq.series.size() - 1].force[top], hq.series.back().force[top]);
+    EXPECT_LT(hq.series.back().force[top], 0.5 * quick.peak_load);
+    EXPECT_EQ(quick.stop_reason, "load_drop");
+    EXPECT_EQ(waited.stop_reason, "load_drop");
+    // The waited run recorded the instant its pieces came apart: there the second-largest
+    // piece holds kSeparatedShare of the mass, and it is the instant modes are judged at.
+    ASSERT_TRUE(waited.separated);
+    const Snapshot* sep = hw.snapshot("separated");
+    ASSERT_NE(sep, nullptr);
+    EXPECT_GE(second_piece_share(hw.bond_i, hw.bond_j, sep->intact, hw.mass), kSeparatedShare);
+    EXPECT_DOUBLE_EQ(sep->travel, waited.travel_at_separation);
+    EXPECT_GT(sep->time, hw.snapshot("peak")->time);
+    EXPECT_EQ(resolve_instant(hw, "judge").label, "judge: separated");
+    // The rule read back from the break events alone gives the same instant (format-2 files
+    // and imports have no such snapshot).
+    EXPECT_DOUBLE_EQ(separation_time(hw), sep->time);
+    // It stopped once separated and below the stop load, not later.
+    EXPECT_LE(hw.series.back().time, std::max(sep->time, hq.series.back().time) + 1e-12);
 }
 
 TEST(Run, HalvingTheWallSpeedChangesThePeakByUnderFivePercent) {
