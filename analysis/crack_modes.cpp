@@ -148,20 +148,35 @@ Trace follow(const CrackData& data, const Geometry& g, double ax, double ay, dou
     int total_broken = 0;
     for (std::uint8_t b : data.broken) total_broken += b;
     double offsets = 0;
-    int broken_on_path = 0;
+    int broken_on_path = 0, run = 0, run_start = 0;
+    auto point = [&](int i) {
+        const double along = lo + (i + 0.5) * slice, off = (path[i] - J) * h;
+        return TracePoint{ax + along * ux - off * uy, ay + along * uy + off * ux};
+    };
+    auto close_gap = [&](int end) {  // slices [run_start, end) were uncracked
+        if (run * slice > t.gap) {
+            t.gap = run * slice;
+            t.gap_at = point((run_start + end - 1) / 2);
+        }
+        run = 0;
+    };
     for (int i = 0; i < ns; ++i) {
         if (!slice_valid[i]) continue;
         ++t.slices;
         const int k = i * nw + path[i];
-        if (!cracked[k]) continue;
+        if (!cracked[k]) {
+            if (run++ == 0) run_start = i;
+            continue;
+        }
+        close_gap(i);
         ++t.cracked;
-        const double along = lo + (i + 0.5) * slice, off = (path[i] - J) * h;
-        const TracePoint p{ax + along * ux - off * uy, ay + along * uy + off * ux};
-        t.path.push_back(p);
+        const double off = (path[i] - J) * h;
+        t.path.push_back(point(i));
         offsets += std::abs(off);
         t.max_offset = std::max(t.max_offset, std::abs(off));
         broken_on_path += broken_in[k];
     }
+    close_gap(ns);
     t.coverage = t.slices ? static_cast<double>(t.cracked) / t.slices : 0;
     if (!t.path.empty()) {
         t.start = t.path.front();
@@ -417,6 +432,21 @@ CrackReport classify(const CrackData& data) {
     const bool through = r.label == "diametral" || r.label == "triangular" || r.label == "square" ||
                          r.label == "radial";
     r.bridged = through && one_piece;
+    if (r.bridged) {
+        // The bridge: the longest uncracked stretch of the traces the label rests on, or,
+        // if they are cracked end to end, outside the loading plane's view.
+        const Trace* widest = nullptr;
+        for (int k : r.used)
+            if (!widest || r.traces[k].gap > widest->gap) widest = &r.traces[k];
+        char b[200];
+        if (widest && widest->gap > 0)
+            std::snprintf(b, sizeof b, "%.1f mm of the trace uncracked around (%.1f, %.1f) mm", 1e3 * widest->gap,
+                          1e3 * (widest->gap_at.x - g.cx), 1e3 * (widest->gap_at.y - g.cy));
+        else
+            std::snprintf(b, sizeof b, "the traces are cracked end to end in the loading plane: the intact "
+                                       "bonds holding the piece together lie at their ends or across the height");
+        r.bridge = b;
+    }
     // Secondary patterns: other traces' kinds, and damage that is mostly peripheral or at the
     // contacts alongside a through crack.
     std::set<std::string> extra;

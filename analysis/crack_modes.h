@@ -62,6 +62,8 @@ struct Trace {
     double mean_offset = 0, max_offset = 0;  ///< of the cracked windows from the ideal line [m]
     int starts_at = -1, ends_at = -1;  ///< contacts within kContactTolerance x D of each end
     double broken_share = 0;     ///< share of all broken bonds lying in its cracked windows
+    double gap = 0;              ///< its longest run of uncracked slices [m]
+    TracePoint gap_at{0, 0};     ///< that run's middle, on the path
 };
 
 struct CrackReport {
@@ -72,6 +74,7 @@ struct CrackReport {
     double margin = 0;   ///< how far the deciding evidence is past its threshold (> 0)
     std::string rule;    ///< the rule that gave the label, in words
     bool bridged = false;  ///< the traces run through but the grain is still one main piece
+    std::string bridge;    ///< where the bridge is, in words, when bridged
     std::string instant;
     double centre_x = 0, centre_y = 0, radius = 0;
     std::vector<double> contact_angles_deg;

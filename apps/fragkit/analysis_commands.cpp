@@ -119,6 +119,7 @@ json trace_json(const Trace& t) {
             {"starts_at_contact", contact(t.starts_at)},
             {"ends_at_contact", contact(t.ends_at)},
             {"broken_share", t.broken_share},
+            {"longest_gap_m", t.gap},
             {"path_m", path}};
 }
 
@@ -135,6 +136,7 @@ json crack_json(const CrackReport& c) {
             {"margin", c.margin},
             {"rule", c.rule},
             {"bridged", c.bridged},
+            {"bridge", c.bridged ? json(c.bridge) : json()},
             {"instant", c.instant},
             {"grain_centre_m", {c.centre_x, c.centre_y}},
             {"grain_radius_m", c.radius},
@@ -182,7 +184,7 @@ void classify_command(const Args& a) {
                 full_label(c).c_str(), c.margin, c.rule.c_str());
     if (c.bridged)
         std::printf("  bridged: the crack runs through but the grain is still one main piece "
-                    "(%.1f%% of the mass)\n", 100 * c.largest_fraction);
+                    "(%.1f%% of the mass); bridge: %s\n", 100 * c.largest_fraction, c.bridge.c_str());
     auto name = [&](const Trace& t) {
         char b[96];
         if (t.kind == "chord")

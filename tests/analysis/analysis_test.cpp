@@ -209,13 +209,19 @@ TEST(Crack, AnOffsetCrackIsFoundWhereItIs) {
 }
 
 TEST(Crack, ACrackThatStillHoldsIsBridged) {
-    // The diametral cut stopped 2 ball diameters short of the bottom: one piece, but the
+    // The diametral cut stopped 3 ball diameters short of the bottom: one piece, but the
     // crack runs through most of the grain and is the pattern it will become.
-    auto p = test::planted({90, 270}, along({{rim(90), rim(270) * (1 - 2 * test::kBall / test::kGrainR)}}));
+    auto p = test::planted({90, 270}, along({{rim(90), rim(270) * (1 - 3 * test::kBall / test::kGrainR)}}));
     const Labelled r = analyse(p.h);
     EXPECT_EQ(r.frags.main_fragments, 1);
     EXPECT_EQ(r.crack.label, "diametral") << r.crack.rule;
     EXPECT_TRUE(r.crack.bridged);
+    // The bridge is reported where it is: the uncut stretch at the bottom of the trace.
+    ASSERT_EQ(r.crack.used.size(), 1u);
+    const Trace& t = r.crack.traces[r.crack.used[0]];
+    EXPECT_GE(t.gap, test::kBall);
+    EXPECT_LT(t.gap_at.y, -test::kGrainR + 4 * test::kBall);
+    EXPECT_NE(r.crack.bridge.find("uncracked"), std::string::npos) << r.crack.bridge;
 }
 
 TEST(Crack, GrainsThatDidNotSplitAreIntactOrCrushedAtTheirContacts) {

@@ -50,11 +50,20 @@ TEST(Modes, TheLabelledRealRunsAreNamedAsAPersonNamesThem) {
     }
     // Markdown, as docs/crack-modes.md shows it (scripts/modes-table.sh).
     std::string table = "| by eye \\ classifier |", rule = "|---|";
-    for (const std::string& c : names) table += " " + c + " |", rule += "---|";
+    for (const std::string& c : names) {
+        table += ' ';
+        table += c;
+        table += " |";
+        rule += "---|";
+    }
     table += "\n" + rule + "\n";
     for (const std::string& row : names) {
         table += "| " + row + " |";
-        for (const std::string& c : names) table += " " + std::to_string(confusion[{row, c}]) + " |";
+        for (const std::string& c : names) {
+            table += ' ';
+            table += std::to_string(confusion[{row, c}]);  // appended, not concatenated: g++ 12's -Wrestrict misfires on temporaries
+            table += " |";
+        }
         table += "\n";
     }
     std::printf("%s\nAgreement %d of %zu (%.0f%%).%s\n%s\n", table.c_str(), agree, set.size(),
