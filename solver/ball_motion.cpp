@@ -101,7 +101,7 @@ BallMotionResult advance_balls(const BallMotion& m, int lo, int hi, double dt, d
     // A short run goes to the baseline copy (the same bits): below ~20 balls the wide copies'
     // set-up and remainder cost more than their lanes save. build/release/bench/
     // fragkit_bench_motion: runs of 6 balls, AVX-512 copy 16.0 ns a ball, baseline 13.6; one
-    // run of 7200, 8.0 and 13.0 (bench/README.md, session 10). Two threads move the balls at
+    // run of 7200, 8.0 and 13.0 (bench/README.md). Two threads move the balls at
     // the cut between them in runs of a few balls.
     constexpr int kShortRun = 20;
     return (hi - lo < kShortRun ? baseline : best)(m, lo, hi, dt, alpha, track_energy);

@@ -145,8 +145,7 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     SolverParams sp;
     sp.detect_instability = false;
     // Genesis sums in pair order whatever the run's sum_order, so that both orders load the
-    // same grain (and the grain of every case is the one it had before reversed sums, the
-    // default since session 11, existed).
+    // same grain, and every case keeps the grain it had in pair order.
     sp.reversed_sums = false;
     sp.damping = 0.7;
     Simulation sim(Particles::make(centres, radii, params.density), Bonds{}, vessel(params), m, sp);

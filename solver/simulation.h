@@ -42,8 +42,7 @@ struct SolverParams {
     int parallel_min_balls = 2048;
     /// Sum each ball's pair loads from its last pair to its first (the default) rather than in
     /// pair order (step.cpp, update_direct). Faster on several threads: at each cut between the
-    /// threads' shares only the loads across it then cross between the cores (bench/README.md,
-    /// session 10). The two orders round differently, so they give different histories, each
+    /// threads' shares only the loads across it then cross between the cores (bench/README.md). The two orders round differently, so they give different histories, each
     /// the same for any thread count.
     bool reversed_sums = true;
 };
@@ -334,7 +333,7 @@ private:
     /// as own balls they made the integration run over some 50 runs of a few balls on each
     /// side. Gaps of fewer than kFillGap balls are moved in the shared phase with the balls
     /// around them: two-thread step bench, alternating with no filling, ahead in 6 of 6
-    /// pairs, 0.887 to 0.903 of the halves (bench/README.md, session 13).
+    /// pairs, 0.887 to 0.903 of the halves (bench/README.md).
     static constexpr int kFillGap = 4;
     bool spin_waits_ = true;  ///< each thread has a core (a waiter spins before it yields)
     std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
@@ -361,7 +360,7 @@ private:
     /// own region of gather_, [slot_lo, slot_hi) (read by whichever thread gathered it), asked
     /// for at its bond pass's position `at` (step.cpp, prefetch_cut); -1: no block reads one.
     /// Two-thread step bench, alternating with only the gathered blocks' (which left the last
-    /// thread none): ahead in 5 of 7 pairs, 0.898 to 0.905 of the halves (session 13).
+    /// thread none): ahead in 5 of 7 pairs, 0.898 to 0.905 of the halves (bench/README.md).
     struct CutReads {
         std::vector<int> balls;
         int slot_lo = 0, slot_hi = 0;

@@ -418,8 +418,8 @@ void Simulation::update_direct(int threads) {
     // and a ball's pairs in a list are its j pairs and then its i run, in pair order
     // (Incidence): so the threads of its pairs run from its first pair's to its last's. Only
     // a ball where those differ (a few hundred along a cut, of thousands) needs the walk over
-    // its pairs below. Walking every ball, update_direct took 1.4-1.8 M cycles on the step
-    // bench's specimen; 0.4-0.7 M now (bench/README.md, session 13). With several threads
+    // its pairs below. Walking every ball, update_direct takes 1.4-1.8 M cycles on the step
+    // bench's specimen, this way 0.4-0.7 M (bench/README.md). With several threads
     // it runs after every rebuild and every move of the shares, while the others wait.
     std::vector<int> holder(n, -1);
     // Thread t's bonds: its blocks', [bond_cut[t], bond_cut[t + 1]).
@@ -687,8 +687,8 @@ void Simulation::bond_pass(int t, long step_k) {
 void Simulation::prefetch_cut(int t) const {
     // Shared balls moved by another thread last step, and slots that another thread read:
     // asked for all at once, the transfers from the other core overlap, where the pass's own
-    // loads would wait for a few at a time. Two-thread step bench, alternating with the pass
-    // as it was (bench/README.md, session 12): the gathered blocks took 50-150 ns less each
+    // loads would wait for a few at a time. Two-thread step bench, alternating with a pass
+    // that loads them one at a time (bench/README.md): the gathered blocks took 50-150 ns less each
     // when lines moved slowly between the cores, and nothing changed when they moved fast.
     const CutReads& cut = cut_reads_[t];
     for (const double* a : {balls.x.data(), balls.v.data(), balls.w.data()})

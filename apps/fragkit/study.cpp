@@ -620,8 +620,8 @@ void study_command(const StudyArgs& a) {
     for (const Row& r : rows)
         if (!r.crack_judge.empty())
             html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode_detail)
-                 << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><p>judged at "
-                 << html_escape(r.judged_at) << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
+                 << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><p>judged at the instant "
+                 << html_escape(r.judged_at.substr(r.judged_at.rfind("judge: ", 0) == 0 ? 7 : 0)) << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_judge << "\"> <img src=\"" << r.traces << "\"></div>\n";
     html << "</body></html>\n";
     const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},
