@@ -15,16 +15,8 @@ CrackData crack_data(const History& h, const Instant& at, const FragmentReport& 
     d.case_name = h.case_name;
     d.instant = at.label;
     const Eigen::Matrix3Xd& x0 = h.x0;
-    const int n = h.balls();
-    double cx = 0, cy = 0;
-    for (int k = 0; k < n; ++k) cx += x0(0, k), cy += x0(1, k);
-    cx /= n, cy /= n;
-    double radius = 0, diameter = 0;
-    for (int k = 0; k < n; ++k) {
-        radius = std::max(radius, std::hypot(x0(0, k) - cx, x0(1, k) - cy) + h.radius[k]);
-        diameter += 2 * h.radius[k];
-    }
-    d.centre_x = cx, d.centre_y = cy, d.radius = radius, d.ball_diameter = diameter / n;
+    const GrainExtent g = grain_extent(h);
+    d.centre_x = g.centre.x(), d.centre_y = g.centre.y(), d.radius = g.radius, d.ball_diameter = g.ball_diameter;
     for (const WallRecord& w : h.walls) d.contact_angles_deg.push_back(w.angle_deg);
     // Main fragments by index, largest first (the report's ids are in mass order).
     for (const Fragment& f : frags.fragments)
@@ -70,7 +62,8 @@ struct Geometry {
 };
 
 // The crack path through the corridor around a -> b (see the header).
-Trace follow(const CrackData& data, const Geometry& g, double ax, double ay, double bx, double by) {
+Trace follow(const CrackData& data, const Geometry& g, int total_broken, double ax, double ay, double bx,
+             double by) {
     Trace t;
     const double ex = bx - ax, ey = by - ay, len = std::hypot(ex, ey);
     const double d = g.d, h = 0.5 * d;
@@ -145,8 +138,6 @@ Trace follow(const CrackData& data, const Geometry& g, double ax, double ay, dou
         path[i] = j;
         j = from[i * nw + j];
     }
-    int total_broken = 0;
-    for (std::uint8_t b : data.broken) total_broken += b;
     double offsets = 0;
     int broken_on_path = 0, run = 0, run_start = 0;
     auto point = [&](int i) {
@@ -269,7 +260,7 @@ CrackReport classify(const CrackData& data) {
     const std::vector<double>& ang = data.contact_angles_deg;
     const int nc = static_cast<int>(ang.size());
     auto add = [&](const char* kind, int from, int to, double ax, double ay, double bx, double by) {
-        Trace t = follow(data, g, ax, ay, bx, by);
+        Trace t = follow(data, g, r.broken, ax, ay, bx, by);
         t.kind = kind;
         t.from = from;
         t.to = to;
@@ -322,24 +313,22 @@ CrackReport classify(const CrackData& data) {
     }
     for (int k : kept) r.traces.push_back(r.candidates[k]);
 
-    auto coverage_of = [&](const char* kind, int from, int to) {
-        for (const Trace& t : r.candidates)
+    // The index in `list` of the line of this kind between these contacts (either way), or -1.
+    auto find = [](const std::vector<Trace>& list, const char* kind, int from, int to) {
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            const Trace& t = list[k];
             if (t.kind == kind && ((t.from == from && t.to == to) || (t.from == to && t.to == from)))
-                return t.coverage;
-        return 0.0;
-    };
-    auto is_trace = [&](const char* kind, int from, int to) {
-        for (const Trace& t : r.traces)
-            if (t.kind == kind && ((t.from == from && t.to == to) || (t.from == to && t.to == from)))
-                return true;
-        return false;
-    };
-    auto use = [&](const char* kind, int from, int to) {
-        for (std::size_t k = 0; k < r.traces.size(); ++k) {
-            const Trace& t = r.traces[k];
-            if (t.kind == kind && ((t.from == from && t.to == to) || (t.from == to && t.to == from)))
-                r.used.push_back(static_cast<int>(k));
+                return static_cast<int>(k);
         }
+        return -1;
+    };
+    auto coverage_of = [&](const char* kind, int from, int to) {
+        const int k = find(r.candidates, kind, from, to);
+        return k < 0 ? 0.0 : r.candidates[k].coverage;
+    };
+    auto is_trace = [&](const char* kind, int from, int to) { return find(r.traces, kind, from, to) >= 0; };
+    auto use = [&](const char* kind, int from, int to) {
+        if (const int k = find(r.traces, kind, from, to); k >= 0) r.used.push_back(k);
     };
     auto decide = [&](const char* label, double margin, std::string why) {
         r.label = label;

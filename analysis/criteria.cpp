@@ -148,15 +148,9 @@ CriteriaReport evaluate_criteria(const History& h, const CriteriaParams& p) {
     r.peak_load = peak->load;
     r.peak_step = peak->step;
     // Grain geometry from the specimen at installation (0.3): R from the bounding cylinder.
-    const int n = h.balls();
-    Vec3 c0 = h.x0.rowwise().mean();
-    double zlo = 1e300, zhi = -1e300;
-    for (int k = 0; k < n; ++k) {
-        r.radius = std::max(r.radius, std::hypot(h.x0(0, k) - c0.x(), h.x0(1, k) - c0.y()) + h.radius[k]);
-        zlo = std::min(zlo, h.x0(2, k) - h.radius[k]);
-        zhi = std::max(zhi, h.x0(2, k) + h.radius[k]);
-    }
-    r.length = zhi - zlo;
+    const GrainExtent g = grain_extent(h);
+    r.radius = g.radius;
+    r.length = g.z_hi - g.z_lo;
     r.diameter = 2 * r.radius;
     const Vec3 centroid = peak->x.rowwise().mean();  // unweighted: the balls are equal (0.3)
 

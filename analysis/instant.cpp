@@ -9,6 +9,22 @@
 
 namespace fragkit {
 
+GrainExtent grain_extent(const History& h) {
+    GrainExtent g;
+    const int n = h.balls();
+    g.centre = h.x0.rowwise().mean();
+    g.z_lo = 1e300, g.z_hi = -1e300;
+    double diameters = 0;
+    for (int k = 0; k < n; ++k) {
+        g.radius = std::max(g.radius, std::hypot(h.x0(0, k) - g.centre.x(), h.x0(1, k) - g.centre.y()) + h.radius[k]);
+        g.z_lo = std::min(g.z_lo, h.x0(2, k) - h.radius[k]);
+        g.z_hi = std::max(g.z_hi, h.x0(2, k) + h.radius[k]);
+        diameters += 2 * h.radius[k];
+    }
+    g.ball_diameter = n ? diameters / n : 0;
+    return g;
+}
+
 double separation_time(const History& h) {
     const int peak = h.peak_row();
     if (peak < 0 || h.events.empty()) return -1;

@@ -29,6 +29,17 @@ struct Instant {
 /// Throws HistoryError for an instant the run does not have.
 Instant resolve_instant(const History& h, const std::string& spec);
 
+/// The specimen as installed (History::x0): the centre of its ball centres, the radius of its
+/// bounding cylinder about the z axis through that centre (ball radii included), the z extent
+/// and the mean ball diameter. The criteria, the classifier and the pictures share it.
+struct GrainExtent {
+    Vec3 centre{0, 0, 0};  ///< [m]
+    double radius = 0;     ///< [m]
+    double z_lo = 0, z_hi = 0;  ///< [m]
+    double ball_diameter = 0;   ///< [m]
+};
+GrainExtent grain_extent(const History& h);
+
 /// The time of the first sample after the peak at which the break events have separated the
 /// pieces (see "judge"), or a negative value if they never do.
 double separation_time(const History& h);

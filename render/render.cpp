@@ -154,13 +154,9 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     const Eigen::Matrix3Xd& x = at.positions->x;
     const int n = h.balls();
     // Grain centre and radius from the specimen, for the camera and the scale.
-    const Vec3 c = h.x0.rowwise().mean();
-    double R = 0, zmax = -1e300;
-    for (int k = 0; k < n; ++k) {
-        R = std::max(R, std::hypot(h.x0(0, k) - c.x(), h.x0(1, k) - c.y()) + h.radius[k]);
-        zmax = std::max(zmax, h.x0(2, k) + h.radius[k]);
-    }
-    const double length = 2 * (zmax - c.z());
+    const GrainExtent grain = grain_extent(h);
+    const Vec3 c = grain.centre;
+    const double R = grain.radius, length = 2 * (grain.z_hi - c.z());
 
     const std::vector<double> damage = ball_damage(h, at.intact);
     vtkNew<vtkPoints> ball_pts;
@@ -388,7 +384,7 @@ Image render_trace_map(const CrackData& data, const CrackReport& rep, const Trac
     // Cells of 1 mm; each shaded by the broken share of the bonds within a 3 mm square.
     constexpr double kCell = 1e-3;
     constexpr int kHalf = 1;  // cells each side: a 3-cell (3 mm) window
-    constexpr double kDark = 0.3;
+    constexpr double kDark = crack_rules::kDarkCell;  // the classifier's "heavily broken"
     const int nc = static_cast<int>(std::ceil(2 * R / kCell)) + 2;
     std::vector<int> tot(nc * nc, 0), brk(nc * nc, 0);
     auto cell_of = [&](double v, double c0) { return static_cast<int>(std::floor((v - c0 + R) / kCell)) + 1; };
