@@ -151,4 +151,10 @@ CrackData read_crack_data(const std::string& path) {
     return d;
 }
 
+bool is_crack_data_file(const std::string& path) {
+    std::ifstream in(path);
+    std::string first;
+    return in && std::getline(in, first) && first.rfind("fragkit-crack-data ", 0) == 0;
+}
+
 }  // namespace fragkit

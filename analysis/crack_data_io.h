@@ -37,4 +37,8 @@ std::string write_crack_data(const CrackData& d, const std::string& dir, const s
 /// naming the file and line.
 CrackData read_crack_data(const std::string& path);
 
+/// Whether PATH opens as a run file (its first line is the run file's header), so that
+/// `classify` and `render --traces` can take one in place of a history.
+bool is_crack_data_file(const std::string& path);
+
 }  // namespace fragkit

@@ -1,6 +1,6 @@
 // Post-run commands: they read a saved history and nothing else.
 //   fragkit fragments RUN.h5 [--at INSTANT] [--min-fraction F] [--json | --csv]
-//   fragkit classify RUN.h5 [--at INSTANT] [--json]
+//   fragkit classify RUN.h5|CRACKS.txt [--at INSTANT] [--json] [--save-data DIR/NAME]
 //   fragkit criteria RUN.h5 [--strength PA] [--json]
 #include <cstdio>
 #include <filesystem>
@@ -142,6 +142,7 @@ json crack_json(const CrackReport& c) {
             {"grain_radius_m", c.radius},
             {"contact_angles_deg", c.contact_angles_deg},
             {"traces", traces},
+            {"used_traces", c.used},
             {"candidates", candidates},
             {"ring_share", c.ring_share},
             {"contact_share", c.contact_share},
@@ -158,12 +159,34 @@ json crack_json(const CrackReport& c) {
             {"largest_mass_fraction", c.largest_fraction}};
 }
 
-void classify_command(const Args& a) {
+// The classifier's input: from a history at --at, or as saved by --save-data (one instant).
+bool load_crack_data(const Args& a, CrackData& data) {
+    if (is_crack_data_file(a.history)) {
+        if (a.at != "judge") {
+            std::fprintf(stderr, "fragkit classify: %s is a crack-data file, saved at one instant; "
+                                 "--at applies to a history only\n", a.history.c_str());
+            set_exit_code(2);
+            return false;
+        }
+        try {
+            data = read_crack_data(a.history);
+            return true;
+        } catch (const CrackDataError& e) {
+            std::fprintf(stderr, "fragkit classify: %s\n", e.what());
+            set_exit_code(2);
+            return false;
+        }
+    }
     History h;
     Instant at;
-    if (!load("classify", a, h, at)) return;
-    const FragmentReport f = fragments(h, at, FragmentParams{a.min_fraction, false});
-    const CrackData data = crack_data(h, at, f);
+    if (!load("classify", a, h, at)) return false;
+    data = crack_data(h, at, fragments(h, at, FragmentParams{a.min_fraction, false}));
+    return true;
+}
+
+void classify_command(const Args& a) {
+    CrackData data;
+    if (!load_crack_data(a, data)) return;
     const CrackReport c = classify(data);
     if (!a.save_data.empty()) {
         try {
@@ -180,7 +203,7 @@ void classify_command(const Args& a) {
         std::printf("%s\n", crack_json(c).dump(2).c_str());
         return;
     }
-    std::printf("%s at %s: %s (margin %+.2f): %s\n", h.case_name.c_str(), at.label.c_str(),
+    std::printf("%s at %s: %s (margin %+.2f): %s\n", data.case_name.c_str(), data.instant.c_str(),
                 full_label(c).c_str(), c.margin, c.rule.c_str());
     if (c.bridged)
         std::printf("  bridged: the crack runs through but the grain is still one main piece "
@@ -308,7 +331,10 @@ void add_analysis(CLI::App& app) {
     }
     {
         auto a = std::make_shared<Args>();
-        CLI::App* cmd = with_history(app, "classify", "name the crack pattern, with its evidence", a);
+        CLI::App* cmd = app.add_subcommand("classify", "name the crack pattern, with its evidence");
+        cmd->add_option("history", a->history,
+                        "fracture history (run.h5), or a crack-data file saved by --save-data")
+            ->required();
         cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
             ->capture_default_str();

@@ -2,12 +2,14 @@
 //   fragkit render RUN.h5 [--at INSTANT] -o crack.png [--view axial|oblique]
 //                  [--color fragment|damage] [--size WxH]
 //   fragkit render RUN.h5 --traces|--map [--at INSTANT] -o map.png [--size WxH]
+//   fragkit render CRACKS.txt --traces|--map -o map.png   (a file from classify --save-data)
 //   fragkit plot RUN.h5 [RUN2.h5 ...] -o fd.png [--csv FILE] [--title T]
 //   fragkit export RUN.h5 -o DIR/
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 
+#include "analysis/crack_data_io.h"
 #include "commands.h"
 #include "render/render.h"
 
@@ -37,6 +39,21 @@ void render_command(const RenderArgs& a) {
     }
     try {
         const auto t0 = std::chrono::steady_clock::now();
+        if (is_crack_data_file(a.history)) {  // saved by `classify --save-data`: one instant
+            if (!(a.traces || a.map) || a.at != "judge") {
+                std::fprintf(stderr, "fragkit render: %s is a crack-data file, saved at one instant: it "
+                                     "draws with --traces or --map, without --at\n", a.history.c_str());
+                set_exit_code(2);
+                return;
+            }
+            TraceMapOptions t;
+            t.width = o.width, t.height = o.height;
+            t.traces = a.traces;
+            const CrackData data = read_crack_data(a.history);
+            write_png(render_trace_map(data, classify(data), t), a.out);
+            std::printf("wrote %s (%dx%d, %s)\n", a.out.c_str(), o.width, o.height, a.traces ? "traces" : "damage map");
+            return;
+        }
         const History h = read_history(a.history);
         const Instant at = resolve_instant(h, a.at);
         const FragmentReport f = fragments(h, at, FragmentParams{0.05, false});
@@ -53,6 +70,9 @@ void render_command(const RenderArgs& a) {
                     a.traces ? "traces" : a.map ? "damage map" : (o.view + " view").c_str(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit render: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const CrackDataError& e) {
         std::fprintf(stderr, "fragkit render: %s\n", e.what());
         set_exit_code(2);
     } catch (const std::exception& e) {
@@ -105,7 +125,9 @@ void add_render(CLI::App& app) {
     {
         auto a = std::make_shared<RenderArgs>();
         CLI::App* cmd = app.add_subcommand("render", "crack-pattern image of an instant (PNG, headless)");
-        cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+        cmd->add_option("history", a->history,
+                        "fracture history (run.h5), or with --traces/--map a crack-data file "
+                        "saved by classify --save-data")->required();
         cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("-o,--out", a->out, "PNG to write")->required();
         cmd->add_option("--view", a->view, "axial | oblique")

@@ -76,6 +76,25 @@ check "classify --json carries a label, its traces and the rule; --save-data wri
 [ -s "$T/traces.png" ] && [ -s "$T/map.png" ]
 check "render --traces and --map write the classifier's view"
 
+# A saved crack-data file classifies and draws as its history did, without the history.
+"$F" classify "$T/modes/small.txt" --json > "$T/cls_saved.json"
+$PY - "$T/cls.json" "$T/cls_saved.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for k in ('label', 'secondary', 'rule', 'bridged', 'broken_bonds', 'used_traces'):
+    assert a[k] == b[k], (k, a[k], b[k])
+assert [c['coverage'] for c in a['candidates']] == [c['coverage'] for c in b['candidates']]
+assert b['instant'] == 'peak'
+PY
+"$F" render "$T/modes/small.txt" --traces -o "$T/traces_saved.png" > /dev/null && [ -s "$T/traces_saved.png" ]
+set +e
+"$F" classify "$T/modes/small.txt" --at end 2> "$T/saved_at.err"; rc1=$?
+"$F" render "$T/modes/small.txt" -o "$T/x.png" 2> "$T/saved_render.err"; rc2=$?
+set -e
+[ $rc1 -eq 2 ] && grep -q "crack-data file, saved at one instant" "$T/saved_at.err"
+[ $rc2 -eq 2 ] && grep -q "draws with --traces or --map" "$T/saved_render.err" && [ ! -e "$T/x.png" ]
+check "classify and render --traces read a saved crack-data file; --at or a 3D view on one is refused"
+
 "$F" criteria "$T/out/run.h5" --json | $PY -c "import json,sys; j=json.load(sys.stdin); assert j['coordination_number']==2; assert any(r['criterion'].startswith('Tsoungui') for r in j['criteria'])"
 check "criteria --json"
 
