@@ -11,7 +11,7 @@
 //                      [--pair-sums]
 //
 // --pair-sums runs every copy with SolverParams::reversed_sums off (each ball's loads summed
-// in pair order, the default before session 11: more loads cross between the threads;
+// in pair order: more loads cross between the threads;
 // another state hash).
 // --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
 // each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on

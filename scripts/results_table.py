@@ -6,6 +6,7 @@
     results_table.py peer REPORT/results.csv [--into FILE --marker NAME]
     results_table.py criteria REPORT/results.csv [--into FILE --marker NAME]
     results_table.py modes TEST_OUTPUT [--into FILE --marker NAME]   (scripts/modes-table.sh)
+    results_table.py perf bench/results/figures.csv [--into FILE --marker NAME]
 
 With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
@@ -138,9 +139,24 @@ def modes_table(output):
     return "\n".join(lines[start:stop]).strip()
 
 
+def perf_table(figures):
+    """The latest recorded value of each benchmark figure (bench/README.md says how each is
+    measured), with its date, commit and command."""
+    with open(figures, newline="") as f:
+        rows = list(csv.DictReader(f))
+    latest = {}
+    for r in rows:  # the file is in recording order: a later row replaces an earlier one
+        latest[(r["benchmark"], r["figure"])] = r
+    out = ["| benchmark | figure | value | measured | command |", "|---|---|---|---|---|"]
+    for r in latest.values():
+        out.append(f"| {r['benchmark']} | {r['figure']} | {r['value']} {r['unit']} | "
+                   f"{r['date']}, {r['commit']} | `{r['command']}` |")
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes"])
+    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
     ap.add_argument("--into")
@@ -150,7 +166,8 @@ def main():
              "friction": lambda: friction_table(a.source, a.study),
              "peer": lambda: peer_table(a.source),
              "criteria": lambda: criteria_table(a.source),
-             "modes": lambda: modes_table(a.source)}[a.kind]()
+             "modes": lambda: modes_table(a.source),
+             "perf": lambda: perf_table(a.source)}[a.kind]()
     if not a.into:
         print(table)
         return

@@ -107,10 +107,9 @@ struct LoadSink {
 // 0 ends this one. Nothing they do before their own balls touches what end_step reads or
 // writes (the walls, the wall contacts, the threads' motion results); a thread moves its own
 // balls only once every thread has finished the step before (progress_), and the shared balls
-// only once every thread has arrived, which each does after that. The barrier between a
-// step's end and the next step's pairs, with thread 0 ending the step meanwhile, was 1.7-3.0
-// us a step of waiting for the others on the two-thread step bench (bench/README.md, session
-// 14). A step that begins in full (the first of a call, a rebuild, new shares, the last,
+// only once every thread has arrived, which each does after that. (A barrier between a
+// step's end and the next step's pairs, with thread 0 ending the step meanwhile, costs 1.7-3.0
+// us a step of waiting on the two-thread step bench.) A step that begins in full (the first of a call, a rebuild, new shares, the last,
 // which keeps every pair's load) still meets at a barrier after begin_step.
 //
 // A ball whose bonds and contacts all fall in one thread's shares (pair_split_) is summed on the

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Fail on an #include that runs against fragkit's data flow:
-case -> solver -> history -> analysis -> render -> apps (README, "Layout").
+case -> solver -> history -> analysis -> render -> apps (ARCHITECTURE.md, "Data flow").
 
 Each source file belongs to a module by its folder; each module may include its own files and
 those of the modules listed for it. The vocabulary (solver/types.h, material.h, events.h,
