@@ -168,19 +168,42 @@ std::string html_escape(const std::string& s) {
     return o;
 }
 
-void study_command(const StudyArgs& a) {
-    const auto t0 = std::chrono::steady_clock::now();
+// What the stages of a study share: its runs, where it writes, and how it uses the cores.
+struct Study {
+    explicit Study(const StudyArgs& a) : args(a), out(a.out) {}
+    const StudyArgs& args;
+    std::vector<Job> jobs;
+    fs::path out;
+    int cores = 1, njobs = 1, threads = 1, total = 0;
+    std::atomic<int> skipped{0}, failed{0};
+    std::mutex io;  ///< one progress line at a time
+};
+
+// The report's contents, built stage by stage from the rows.
+struct Report {
+    std::vector<Row> rows;
+    double grain_strength = 0;
+    std::map<std::string, std::vector<const Row*>> series;  ///< by series name, first seed
+    std::vector<const Row*> by_cn;                          ///< plate cases by coordination number
+    std::map<std::string, std::string> chart_of, weibull_chart;
+    std::map<std::string, std::vector<double>> peaks_of;    ///< strengths over the seeds, by case
+    json weibull = json::object(), table = json::array();
+    std::vector<std::string> findings;
+};
+
+// The study's runs: every case in the folder, once per seed. A bad case file stops it here,
+// before any work (false, with the exit code set).
+bool plan_study(const StudyArgs& a, std::vector<Job>& jobs) {
     // Read every case first: a bad one stops the study before any work.
     std::vector<std::string> files;
     if (!fs::is_directory(a.dir)) {
         std::fprintf(stderr, "fragkit study: %s is not a directory\n", a.dir.c_str());
         set_exit_code(2);
-        return;
+        return false;
     }
     for (const auto& e : fs::directory_iterator(a.dir))
         if (e.path().extension() == ".toml") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
-    std::vector<Job> jobs;
     try {
         for (const std::string& f : files) {
             const CaseSpec c = read_case(f);
@@ -196,49 +219,50 @@ void study_command(const StudyArgs& a) {
     } catch (const InputError& e) {
         std::fprintf(stderr, "fragkit study: %s\n", e.what());
         set_exit_code(2);
-        return;
+        return false;
     }
     if (jobs.empty()) {
         std::fprintf(stderr, "fragkit study: no .toml case files in %s\n", a.dir.c_str());
         set_exit_code(2);
-        return;
+        return false;
     }
-    const fs::path out(a.out);
-    fs::create_directories(out / "packings");
-    fs::create_directories(out / "cases");
-    const int cores = std::max(1u, std::thread::hardware_concurrency());
-    const int njobs = a.jobs > 0 ? a.jobs : std::min<int>(cores, jobs.size());
-    const int threads = std::max(1, cores / njobs);
+    return true;
+}
 
-    // Packings: one per distinct set of packing parameters, built once (in parallel).
+// Packings: one per distinct set of packing parameters, built once (in parallel) and shared
+// through REPORT/packings/.
+void build_packings(Study& st) {
     std::map<std::string, std::vector<int>> by_key;
-    for (std::size_t k = 0; k < jobs.size(); ++k)
-        if (jobs[k].spec.packing_file.empty()) by_key[packing_key(jobs[k].spec)].push_back(k);
+    for (std::size_t k = 0; k < st.jobs.size(); ++k)
+        if (st.jobs[k].spec.packing_file.empty()) by_key[packing_key(st.jobs[k].spec)].push_back(k);
     std::vector<std::string> keys;
     for (const auto& [key, members] : by_key) keys.push_back(key);
-    std::mutex io;
-    parallel(static_cast<int>(keys.size()), njobs, threads, cores, [&](int k, const auto&) {
-        const fs::path file = out / "packings" / keys[k];
-        const CaseSpec& c = jobs[by_key[keys[k]].front()].spec;
+    parallel(static_cast<int>(keys.size()), st.njobs, st.threads, st.cores, [&](int k, const auto&) {
+        const fs::path file = st.out / "packings" / keys[k];
+        const CaseSpec& c = st.jobs[by_key[keys[k]].front()].spec;
         if (!fs::exists(file)) {
             const Packing p = make_packing(c.packing, c.material.contact);
             write_ball_list(file.string() + ".tmp", BallList{p.centres, p.radii},
                             "fragkit study packing for " + c.name);
             fs::rename(file.string() + ".tmp", file);
-            std::lock_guard<std::mutex> lock(io);
+            std::lock_guard<std::mutex> lock(st.io);
             std::fprintf(stderr, "fragkit study: packed %s (%d balls, %.1f s)\n",
                          file.filename().c_str(), p.report.balls, p.report.seconds);
         }
     });
     for (const auto& [key, members] : by_key)
-        for (int k : members) jobs[k].spec.packing_file = (out / "packings" / key).string();
+        for (int k : members) st.jobs[k].spec.packing_file = (st.out / "packings" / key).string();
 
-    // Runs: skip what is finished; report overall progress.
-    std::atomic<int> done{0}, skipped{0}, failed{0};
-    const int total = static_cast<int>(jobs.size());
-    parallel(total, njobs, threads, cores, [&](int k, const std::function<int()>& threads_now) {
-        Job& j = jobs[k];
-        j.dir = out / "cases" / j.spec.name;
+}
+
+// Runs every job, in parallel; a finished one (its history reads whole) is skipped, so an
+// interrupted study resumes.
+void run_jobs(Study& st) {
+    std::atomic<int> done{0};
+    const int total = static_cast<int>(st.jobs.size());
+    parallel(total, st.njobs, st.threads, st.cores, [&](int k, const std::function<int()>& threads_now) {
+        Job& j = st.jobs[k];
+        j.dir = st.out / "cases" / j.spec.name;
         if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
             // Finished only if its history reads whole: a damaged file, or one of an older
             // format, is run again rather than reported as a result.
@@ -249,9 +273,9 @@ void study_command(const StudyArgs& a) {
             } catch (const HistoryError& e) {
                 why = e.what();
             }
-            std::lock_guard<std::mutex> lock(io);
+            std::lock_guard<std::mutex> lock(st.io);
             if (why.empty()) {
-                ++skipped;
+                ++st.skipped;
                 std::fprintf(stderr, "fragkit study: [%d/%d] %s already finished, skipped\n",
                              ++done, total, j.spec.name.c_str());
                 return;
@@ -266,19 +290,23 @@ void study_command(const StudyArgs& a) {
         try {
             const RunSummary s = run_case(j.spec, opt);
             std::ofstream(j.dir / "summary.json") << summary_json(s, opt.history_path).dump(2) << "\n";
-            std::lock_guard<std::mutex> lock(io);
+            std::lock_guard<std::mutex> lock(st.io);
             std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n",
                          ++done, total, j.spec.name.c_str(), s.peak_load / 1e3,
                          s.travel_at_peak * 1e3, s.stop_reason.c_str(), s.wall_seconds);
         } catch (const std::exception& e) {
-            ++failed;
-            std::lock_guard<std::mutex> lock(io);
+            ++st.failed;
+            std::lock_guard<std::mutex> lock(st.io);
             std::fprintf(stderr, "fragkit study: [%d/%d] %s failed: %s\n", ++done, total,
                          j.spec.name.c_str(), e.what());
         }
     });
 
-    // The grain strength for the criteria: the diametral plate case's own Brazilian stress.
+}
+
+// The grain strength for the criteria: the diametral plate case's own Brazilian stress (0 if
+// it has no result).
+double calibration_strength(const std::vector<Job>& jobs) {
     double grain_strength = 0;
     for (const Job& j : jobs)
         if (j.base_name == "diametral_plate" && j.seed_index == 0) {
@@ -290,94 +318,96 @@ void study_command(const StudyArgs& a) {
             }
         }
 
-    // Analysis and pictures, serially (one EGL context).
-    std::vector<Row> rows;
-    for (const Job& j : jobs) {
-        Row r;
-        r.name = j.spec.name;
-        r.base = j.base_name;
-        r.seed = static_cast<int>(j.spec.packing.seed);
-        r.seed_index = j.seed_index;
-        r.walls = static_cast<int>(j.spec.walls.size());
-        r.kind = to_string(j.spec.walls.front().kind);
-        try {
-            const History h = read_history((j.dir / "run.h5").string());
-            r.history = fs::relative(j.dir / "run.h5", out).string();
-            const int pr = h.peak_row();
-            r.peak = h.series[pr].force[h.top_wall];
-            r.travel = h.series[pr].travel[h.top_wall];
-            const RunOutcome outcome = run_outcome(h);
-            r.stop = outcome.stop_reason + (outcome.inferred ? " (inferred)" : "");
-            r.broke = outcome.broke;
-            r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
-            r.max_drift = outcome.max_drift;
-            const Instant judge = resolve_instant(h, "judge");
-            const FragmentReport f = fragments(h, judge, FragmentParams{0.05, false});
-            r.main_fragments = f.main_fragments;
-            const CrackData data = crack_data(h, judge, f);
-            const CrackReport crack = classify(data);
-            r.mode = crack.label;
-            r.mode_detail = full_label(crack);
-            r.judged_at = judge.label;
-            for (const BondBreakEvent& e : h.events) (e.mode == BondState::BrokenTensile ? r.tensile : r.shear)++;
-            // sigma_c from the calibration case; that case itself is the reference (its own
-            // 2P/(pi D T) would agree with it by construction).
-            CriteriaParams cp;
-            const bool calibration_case = j.base_name == "diametral_plate" && j.seed_index == 0;
-            if (grain_strength > 0 && !calibration_case) {
-                cp.grain_strength = grain_strength;
-                cp.strength_source = "the calibration case diametral_plate: 2P/(pi D T) at its peak";
-            }
-            const CriteriaReport cr = evaluate_criteria(h, cp);
-            for (const auto& [prefix, column] : kScored)
-                for (const CriterionRow& row : cr.rows)
-                    if (row.criterion.rfind(prefix, 0) == 0)
-                        r.predicted.push_back({row.predicted_load ? *row.predicted_load
-                                                                  : std::numeric_limits<double>::quiet_NaN(),
-                                               row.verdict,
-                                               // "no failure", "no finite crushing force": what a
-                                               // row without a load predicts instead
-                                               row.predicted_load || row.predicted_mode.rfind("mode ", 0) == 0
-                                                   ? std::string()
-                                                   : row.predicted_mode});
-            r.strength_basis = cr.grain_strength_source;
-            r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
-            r.curve = load_curve(h);
-            CrackImageOptions o;
-            o.width = o.height = 700;
-            for (const char* when : {"peak", "judge"}) {
-                const Instant at = resolve_instant(h, when);
-                const fs::path png = j.dir / (std::string("crack_") + when + ".png");
-                if (!fs::exists(png))
-                    write_png(render_crack(h, at, fragments(h, at, FragmentParams{0.05, false}), o), png.string());
-                (std::string(when) == "peak" ? r.crack_peak : r.crack_judge) = fs::relative(png, out).string();
-            }
-            const fs::path traces = j.dir / "traces.png";
-            TraceMapOptions to;
-            to.width = to.height = 700;
-            write_png(render_trace_map(data, crack, to), traces.string());
-            r.traces = fs::relative(traces, out).string();
-        } catch (const std::exception& e) {
-            r.mode = std::string("no result: ") + e.what();
-        }
-        rows.push_back(r);
-    }
+    return grain_strength;
+}
 
-    // Charts per series (first seed), and the coordination-number series.
-    std::map<std::string, std::vector<const Row*>> series;
+// One case's row: its numbers from the history, its crack mode at the judging instant, the
+// criteria against sigma_c, and its pictures (peak, judged instant, trace map).
+Row analyse(const Job& j, const fs::path& out, double grain_strength) {
+    Row r;
+    r.name = j.spec.name;
+    r.base = j.base_name;
+    r.seed = static_cast<int>(j.spec.packing.seed);
+    r.seed_index = j.seed_index;
+    r.walls = static_cast<int>(j.spec.walls.size());
+    r.kind = to_string(j.spec.walls.front().kind);
+    try {
+        const History h = read_history((j.dir / "run.h5").string());
+        r.history = fs::relative(j.dir / "run.h5", out).string();
+        const int pr = h.peak_row();
+        r.peak = h.series[pr].force[h.top_wall];
+        r.travel = h.series[pr].travel[h.top_wall];
+        const RunOutcome outcome = run_outcome(h);
+        r.stop = outcome.stop_reason + (outcome.inferred ? " (inferred)" : "");
+        r.broke = outcome.broke;
+        r.drift_at_peak = std::hypot(h.series[pr].drift_x, h.series[pr].drift_y);
+        r.max_drift = outcome.max_drift;
+        const Instant judge = resolve_instant(h, "judge");
+        const FragmentReport f = fragments(h, judge, FragmentParams{0.05, false});
+        r.main_fragments = f.main_fragments;
+        const CrackData data = crack_data(h, judge, f);
+        const CrackReport crack = classify(data);
+        r.mode = crack.label;
+        r.mode_detail = full_label(crack);
+        r.judged_at = judge.label;
+        for (const BondBreakEvent& e : h.events) (e.mode == BondState::BrokenTensile ? r.tensile : r.shear)++;
+        // sigma_c from the calibration case; that case itself is the reference (its own
+        // 2P/(pi D T) would agree with it by construction).
+        CriteriaParams cp;
+        const bool calibration_case = j.base_name == "diametral_plate" && j.seed_index == 0;
+        if (grain_strength > 0 && !calibration_case) {
+            cp.grain_strength = grain_strength;
+            cp.strength_source = "the calibration case diametral_plate: 2P/(pi D T) at its peak";
+        }
+        const CriteriaReport cr = evaluate_criteria(h, cp);
+        for (const auto& [prefix, column] : kScored)
+            for (const CriterionRow& row : cr.rows)
+                if (row.criterion.rfind(prefix, 0) == 0)
+                    r.predicted.push_back({row.predicted_load ? *row.predicted_load
+                                                              : std::numeric_limits<double>::quiet_NaN(),
+                                           row.verdict,
+                                           // "no failure", "no finite crushing force": what a
+                                           // row without a load predicts instead
+                                           row.predicted_load || row.predicted_mode.rfind("mode ", 0) == 0
+                                               ? std::string()
+                                               : row.predicted_mode});
+        r.strength_basis = cr.grain_strength_source;
+        r.tsoungui_ratio = cr.tsoungui.sigma_t / cr.grain_strength;
+        r.curve = load_curve(h);
+        CrackImageOptions o;
+        o.width = o.height = 700;
+        for (const char* when : {"peak", "judge"}) {
+            const Instant at = resolve_instant(h, when);
+            const fs::path png = j.dir / (std::string("crack_") + when + ".png");
+            if (!fs::exists(png))
+                write_png(render_crack(h, at, fragments(h, at, FragmentParams{0.05, false}), o), png.string());
+            (std::string(when) == "peak" ? r.crack_peak : r.crack_judge) = fs::relative(png, out).string();
+        }
+        const fs::path traces = j.dir / "traces.png";
+        TraceMapOptions to;
+        to.width = to.height = 700;
+        write_png(render_trace_map(data, crack, to), traces.string());
+        r.traces = fs::relative(traces, out).string();
+    } catch (const std::exception& e) {
+        r.mode = std::string("no result: ") + e.what();
+    }
+    return r;
+}
+
+// The series (first seed; with several seeds tables and charts show each case once) and their
+// load-displacement charts, with the coordination-number series of the plate cases.
+void chart_series(Report& rep, const fs::path& out) {
     // With several seeds, tables and charts show each case once (first seed, mean +/- sd).
-    for (const Row& r : rows)
-        if (r.seed_index == 0) series[series_of(r.base)].push_back(&r);
-    std::vector<const Row*> by_cn;
-    for (const Row& r : rows)
+    for (const Row& r : rep.rows)
+        if (r.seed_index == 0) rep.series[series_of(r.base)].push_back(&r);
+    for (const Row& r : rep.rows)
         if (coordination_of(r.base) > 0 && r.seed_index == 0)
-            by_cn.push_back(&r);
-    std::sort(by_cn.begin(), by_cn.end(), [](const Row* x, const Row* y) {
+            rep.by_cn.push_back(&r);
+    std::sort(rep.by_cn.begin(), rep.by_cn.end(), [](const Row* x, const Row* y) {
         return coordination_of(x->base) < coordination_of(y->base);
     });
-    if (!by_cn.empty()) series["coordination number, plate"] = by_cn;
-    std::map<std::string, std::string> chart_of;
-    for (const auto& [name, members] : series) {
+    if (!rep.by_cn.empty()) rep.series["coordination number, plate"] = rep.by_cn;
+    for (const auto& [name, members] : rep.series) {
         std::vector<Curve> curves;
         for (const Row* r : members)
             if (!r->curve.travel_mm.empty() && r->broke) curves.push_back(r->curve);
@@ -387,24 +417,25 @@ void study_command(const StudyArgs& a) {
         ChartOptions co;
         co.title = name;
         write_png(render_chart(curves, co), (out / file).string());
-        chart_of[name] = file;
+        rep.chart_of[name] = file;
     }
 
-    // Weibull per case over the seeds: Jaeger's F/d^2 (criteria.md 5, 6.1).
-    json weibull = json::object();
-    std::map<std::string, std::vector<double>> peaks_of;
+}
+
+// The strengths over the seeds (only runs whose load dropped), and with three or more seeds a
+// Weibull fit per case of Jaeger's F/d^2 (criteria.md 5, 6.1), with its plot.
+void fit_strengths(Report& rep, int seeds, double diameter, const fs::path& out) {
     // Only runs whose load dropped give a strength: an escape or a run that reached its travel
     // cap without a drop is reported as such and kept out of the statistics and findings.
-    for (const Row& r : rows) if (r.peak > 0 && r.broke) peaks_of[r.base].push_back(r.peak);
-    std::map<std::string, std::string> weibull_chart;
-    if (a.seeds > 1) {
-        for (const auto& [base, peaks] : peaks_of) {
+    for (const Row& r : rep.rows) if (r.peak > 0 && r.broke) rep.peaks_of[r.base].push_back(r.peak);
+    if (seeds > 1) {
+        for (const auto& [base, peaks] : rep.peaks_of) {
             if (peaks.size() < 3) continue;
-            const double d = jobs.front().spec.packing.diameter;
+            const double d = diameter;
             std::vector<double> st;
             for (double f : peaks) st.push_back(characteristic_stress(f, d));
             const WeibullFit w = weibull_fit(st);
-            weibull[base] = {{"modulus", w.modulus}, {"sigma0_Pa", w.sigma0},
+            rep.weibull[base] = {{"modulus", w.modulus}, {"sigma0_Pa", w.sigma0},
                              {"characteristic_load_N", w.sigma0 * d * d}, {"estimator", w.estimator}};
             Curve pts;
             pts.name = base;
@@ -420,19 +451,21 @@ void study_command(const StudyArgs& a) {
             co.mark_peaks = false;
             const std::string file = "weibull_" + base + ".png";
             write_png(render_chart({pts}, co), (out / file).string());
-            weibull_chart[base] = file;
+            rep.weibull_chart[base] = file;
         }
     }
 
-    // Tables: CSV and JSON beside the HTML.
-    json table = json::array();
+}
+
+// results.csv, and the rows of results.json.
+void write_tables(Report& rep, const fs::path& out) {
     std::ofstream csv(out / "results.csv");
     csv << "case,series,walls,contact,seed,stop_reason,broke,peak_load_kN,travel_at_peak_mm,"
            "drift_at_peak_mm,max_drift_before_drop_mm,main_fragments,crack_mode,crack_mode_detail,judged_at,broken_tensile,broken_shear,"
            "tsoungui_sigma_t_over_sigma_c";
     for (const auto& [prefix, column] : kScored) csv << "," << column << "_predicted_kN," << column << "_verdict";
     csv << "\n";
-    for (const Row& r : rows) {
+    for (const Row& r : rep.rows) {
         csv << csv_field(r.name) << "," << csv_field(series_of(r.base)) << "," << r.walls << ","
             << csv_field(r.kind) << "," << r.seed << "," << csv_field(r.stop) << ","
             << (r.broke ? "yes" : "no") << "," << r.peak / 1e3 << "," << r.travel * 1e3 << "," << r.drift_at_peak * 1e3 << ","
@@ -451,7 +484,7 @@ void study_command(const StudyArgs& a) {
                                 {"verdict", verdict}});
         }
         csv << "\n";
-        table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
+        rep.table.push_back({{"case", r.name}, {"base", r.base}, {"series", series_of(r.base)},
                          {"walls", r.walls}, {"contact", r.kind}, {"seed", r.seed},
                          {"stop_reason", r.stop}, {"broke", r.broke}, {"drift_at_peak_m", r.drift_at_peak},
                          {"max_drift_before_drop_m", r.max_drift},
@@ -464,28 +497,30 @@ void study_command(const StudyArgs& a) {
                          {"history", r.history}});
     }
 
-    // The summary, written from the numbers.
-    std::vector<std::string> findings;
+}
+
+// The summary's sentences, written from the numbers: the trends the study's series show.
+void write_findings(Report& rep) {
     auto kn = [](double n) { char b[32]; std::snprintf(b, sizeof b, "%.2f kN", n / 1e3); return std::string(b); };
-    auto mean_peak = [&](const std::string& base) { return mean_of(peaks_of[base]); };
+    auto mean_peak = [&](const std::string& base) { return mean_of(rep.peaks_of[base]); };
     {
         std::vector<std::pair<double, std::string>> v;
         for (const char* k : {"plate", "cylinder", "linear"})
-            if (peaks_of.count(std::string("diametral_") + k)) v.push_back({mean_peak(std::string("diametral_") + k), k});
+            if (rep.peaks_of.count(std::string("diametral_") + k)) v.push_back({mean_peak(std::string("diametral_") + k), k});
         if (v.size() >= 2) {
             std::sort(v.rbegin(), v.rend());
             std::string s = "Under diametral loading the peak load was highest with " + v.front().second +
                             " contacts (" + kn(v.front().first) + ") and lowest with " + v.back().second +
                             " contacts (" + kn(v.back().first) + ")";
             if (v.size() == 3) s += "; " + v[1].second + " contacts gave " + kn(v[1].first);
-            findings.push_back(s + ".");
+            rep.findings.push_back(s + ".");
         }
     }
     for (const char* kind : {"plate", "linear"}) {
         std::vector<std::pair<int, double>> v;
         for (int al : {20, 30, 45, 60}) {
             const std::string b = "three_alpha" + std::to_string(al) + "_" + kind;
-            if (peaks_of.count(b)) v.push_back({al, mean_peak(b)});
+            if (rep.peaks_of.count(b)) v.push_back({al, mean_peak(b)});
         }
         if (v.size() >= 2) {
             bool up = true, down = true;
@@ -496,48 +531,36 @@ void study_command(const StudyArgs& a) {
             std::string s = std::string("With three ") + kind + " contacts the peak load went";
             for (const auto& [al, p] : v) s += " " + kn(p) + " (alpha " + std::to_string(al) + ")";
             s += up ? ": it rises steadily with alpha." : down ? ": it falls steadily with alpha." : ": not monotonic in alpha.";
-            findings.push_back(s);
+            rep.findings.push_back(s);
         }
     }
-    if (by_cn.size() >= 2) {
+    if (rep.by_cn.size() >= 2) {
         std::string s = "With plate contacts, by coordination number:";
         bool up = true;
-        for (std::size_t k = 0; k < by_cn.size(); ++k) {
-            s += " C = " + std::to_string(coordination_of(by_cn[k]->base)) + ": " + kn(mean_peak(by_cn[k]->base)) + ";";
-            if (k && mean_peak(by_cn[k]->base) <= mean_peak(by_cn[k - 1]->base)) up = false;
+        for (std::size_t k = 0; k < rep.by_cn.size(); ++k) {
+            s += " C = " + std::to_string(coordination_of(rep.by_cn[k]->base)) + ": " + kn(mean_peak(rep.by_cn[k]->base)) + ";";
+            if (k && mean_peak(rep.by_cn[k]->base) <= mean_peak(rep.by_cn[k - 1]->base)) up = false;
         }
         s += up ? " the peak load rises with the coordination number." : " the peak load is not monotonic in the coordination number.";
-        findings.push_back(s);
+        rep.findings.push_back(s);
     }
+}
 
-    // index.html: self-contained, images beside it.
-    std::ofstream html(out / "index.html");
-    html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>fragkit study</title><style>"
-            "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;margin:1em 0}"
-            "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
-            "td:first-child{text-align:left}img{max-width:100%}.imgs img{width:32%}</style></head><body>\n";
-    html << "<h1>fragkit study: " << html_escape(a.dir) << "</h1>\n<p>" << total << " runs ("
-         << jobs.size() / a.seeds << " cases x " << a.seeds << " packing seed(s)); " << failed
-         << " failed; " << skipped << " reused from an earlier run of this study.</p>\n";
-    html << "<h2>Summary</h2><ul>";
-    for (const std::string& f : findings) html << "<li>" << html_escape(f) << "</li>";
-    html << "</ul>\n";
-    if (peaks_of.count("diametral_plate")) {
-        double tr = 0;
-        for (const Row& r : rows) if (r.base == "diametral_plate") tr = r.travel;
-        char b[512];
-        std::snprintf(b, sizeof b, "<h2>Brazilian calibration</h2><p>diametral_plate: peak %.2f kN at %.3f mm of travel per platen; laboratory target 8.4 kN at 1.1 mm (%+.1f%% and %+.1f%%).</p>\n",
-                      mean_peak("diametral_plate") / 1e3, tr * 1e3,
-                      100 * (mean_peak("diametral_plate") / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
-        html << b;
-    }
-    auto cell = [](double v, const char* fmt) { char b[32]; std::snprintf(b, sizeof b, fmt, v); return std::string(b); };
-    for (const auto& [name, members] : series) {
+// A number as text, in printf's format.
+std::string cell(double v, const char* fmt) {
+    char b[32];
+    std::snprintf(b, sizeof b, fmt, v);
+    return std::string(b);
+}
+
+// Each series' table and chart; with several seeds, each case's mean and spread.
+void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
+    for (const auto& [name, members] : rep.series) {
         html << "<h2>" << html_escape(name) << "</h2>\n<table><tr><th>case</th><th>walls</th><th>contact</th>"
                 "<th>how it ended</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
                 "<th>broken tensile / shear</th><th>Tsoungui sigma_t/sigma_c</th></tr>\n";
         for (const Row* r : members) {
-            const auto& pk = peaks_of[r->base];
+            const std::vector<double> none, &pk = rep.peaks_of.count(r->base) ? rep.peaks_of.at(r->base) : none;
             // A run that did not end in a load drop has no strength to show.
             std::string peak = r->broke ? cell(r->peak / 1e3, "%.2f")
                                          : "(" + cell(r->peak / 1e3, "%.2f") + ", not a strength)";
@@ -550,89 +573,151 @@ void study_command(const StudyArgs& a) {
                  << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td></tr>\n";
         }
         html << "</table>\n";
-        if (chart_of.count(name)) html << "<img src=\"" << chart_of[name] << "\" alt=\"" << html_escape(name) << "\">\n";
+        if (rep.chart_of.count(name)) html << "<img src=\"" << rep.chart_of.at(name) << "\" alt=\"" << html_escape(name) << "\">\n";
         std::string left_out;
         for (const Row* r : members)
             if (!r->broke) left_out += (left_out.empty() ? "" : ", ") + r->name + " (" + stop_text(*r) + ")";
         if (!left_out.empty())
             html << "<p>Left out of the chart and the findings: " << html_escape(left_out) << ".</p>\n";
     }
-    if (!weibull.empty()) {
+}
+
+// The Weibull fits over the seeds, with their plots.
+void html_weibull(std::ostream& html, const Report& rep) {
+    if (!rep.weibull.empty()) {
         html << "<h2>Weibull statistics (Jaeger F/d^2, median ranks)</h2><table><tr><th>case</th><th>modulus m</th><th>sigma0 (MPa)</th><th>characteristic load (kN)</th></tr>";
-        for (auto it = weibull.begin(); it != weibull.end(); ++it)
+        for (auto it = rep.weibull.begin(); it != rep.weibull.end(); ++it)
             html << "<tr><td>" << it.key() << "</td><td>" << cell((*it)["modulus"], "%.2f") << "</td><td>"
                  << cell(double((*it)["sigma0_Pa"]) / 1e6, "%.3f") << "</td><td>"
                  << cell(double((*it)["characteristic_load_N"]) / 1e3, "%.2f") << "</td></tr>";
         html << "</table>\n";
-        for (const auto& [base, file] : weibull_chart) html << "<img src=\"" << file << "\" style=\"width:45%\">\n";
+        for (const auto& [base, file] : rep.weibull_chart) html << "<img src=\"" << file << "\" style=\"width:45%\">\n";
     }
-    // Criteria across the study: each criterion's predicted failure load against the observed
-    // peak, wherever it was scored (the grain broke, and sigma_c is not the case's own).
-    {
-        std::vector<Curve> points;
-        for (std::size_t k = 0; k < kScored.size(); ++k) {
-            Curve c;
-            c.name = kScored[k].second;
-            for (const Row& r : rows)
-                if (r.seed_index == 0 && k < r.predicted.size() && std::isfinite(r.predicted[k].load) &&
-                    (r.predicted[k].verdict == "agrees" || r.predicted[k].verdict == "disagrees")) {
-                    c.travel_mm.push_back(r.peak / 1e3);
-                    c.load_kN.push_back(r.predicted[k].load / 1e3);
-                }
-            if (!c.travel_mm.empty()) points.push_back(c);
-        }
-        html << "<h2>Criteria: predicted against observed peak load</h2>\n<p>sigma_c = "
-             << cell(grain_strength / 1e6, "%.3f")
-             << " MPa, the calibration case diametral_plate's 2P/(pi D T) at its peak (0: it did not break, "
-                "and the 8.4 kN laboratory target was used); that case is the reference, with no verdict. "
-                "A prediction agrees within 25% of the observed peak; runs whose grain did not break are not scored. "
-                "Ben-Nun &amp; Einav: not evaluated, formula not yet verified; Sukumaran: unverified form.</p>\n"
-                "<table><tr><th>case</th><th>how it ended</th><th>observed peak (kN)</th>";
-        for (const auto& [prefix, column] : kScored) html << "<th>" << column << ": predicted (kN), verdict</th>";
+}
+
+// Criteria across the study: each criterion's predicted failure load against the observed
+// peak, wherever it was scored (the grain broke, and sigma_c is not the case's own).
+void html_criteria(std::ostream& html, const Report& rep, const fs::path& out) {
+    std::vector<Curve> points;
+    for (std::size_t k = 0; k < kScored.size(); ++k) {
+        Curve c;
+        c.name = kScored[k].second;
+        for (const Row& r : rep.rows)
+            if (r.seed_index == 0 && k < r.predicted.size() && std::isfinite(r.predicted[k].load) &&
+                (r.predicted[k].verdict == "agrees" || r.predicted[k].verdict == "disagrees")) {
+                c.travel_mm.push_back(r.peak / 1e3);
+                c.load_kN.push_back(r.predicted[k].load / 1e3);
+            }
+        if (!c.travel_mm.empty()) points.push_back(c);
+    }
+    html << "<h2>Criteria: predicted against observed peak load</h2>\n<p>sigma_c = "
+         << cell(rep.grain_strength / 1e6, "%.3f")
+         << " MPa, the calibration case diametral_plate's 2P/(pi D T) at its peak (0: it did not break, "
+            "and the 8.4 kN laboratory target was used); that case is the reference, with no verdict. "
+            "A prediction agrees within 25% of the observed peak; runs whose grain did not break are not scored. "
+            "Ben-Nun &amp; Einav: not evaluated, formula not yet verified; Sukumaran: unverified form.</p>\n"
+            "<table><tr><th>case</th><th>how it ended</th><th>observed peak (kN)</th>";
+    for (const auto& [prefix, column] : kScored) html << "<th>" << column << ": predicted (kN), verdict</th>";
+    html << "</tr>\n";
+    for (const Row& r : rep.rows) {
+        if (r.seed_index != 0) continue;
+        html << "<tr><td>" << html_escape(r.name) << "</td><td>" << html_escape(stop_text(r)) << "</td><td>"
+             << cell(r.peak / 1e3, "%.2f") << "</td>";
+        for (const auto& [load, verdict, mode] : r.predicted)
+            html << "<td>" << (std::isfinite(load) ? cell(load / 1e3, "%.2f") + ", " : std::string())
+                 << (mode.empty() ? std::string() : html_escape(mode) + ", ") << html_escape(verdict) << "</td>";
         html << "</tr>\n";
-        for (const Row& r : rows) {
-            if (r.seed_index != 0) continue;
-            html << "<tr><td>" << html_escape(r.name) << "</td><td>" << html_escape(stop_text(r)) << "</td><td>"
-                 << cell(r.peak / 1e3, "%.2f") << "</td>";
-            for (const auto& [load, verdict, mode] : r.predicted)
-                html << "<td>" << (std::isfinite(load) ? cell(load / 1e3, "%.2f") + ", " : std::string())
-                     << (mode.empty() ? std::string() : html_escape(mode) + ", ") << html_escape(verdict) << "</td>";
-            html << "</tr>\n";
-        }
-        html << "</table>\n";
-        if (!points.empty()) {
-            ChartOptions co;
-            co.title = "Predicted failure load against the observed peak";
-            co.x_title = "observed peak load (kN)";
-            co.y_title = "predicted failure load (kN)";
-            co.lines = false;
-            co.mark_peaks = false;
-            co.identity_line = true;
-            write_png(render_chart(points, co), (out / "criteria_predicted_vs_observed.png").string());
-            html << "<img src=\"criteria_predicted_vs_observed.png\" alt=\"predicted against observed\" style=\"width:60%\">\n";
-        }
     }
+    html << "</table>\n";
+    if (!points.empty()) {
+        ChartOptions co;
+        co.title = "Predicted failure load against the observed peak";
+        co.x_title = "observed peak load (kN)";
+        co.y_title = "predicted failure load (kN)";
+        co.lines = false;
+        co.mark_peaks = false;
+        co.identity_line = true;
+        write_png(render_chart(points, co), (out / "criteria_predicted_vs_observed.png").string());
+        html << "<img src=\"criteria_predicted_vs_observed.png\" alt=\"predicted against observed\" style=\"width:60%\">\n";
+    }
+}
+
+// Each case's crack pictures: at its peak, at its judging instant, and the trace map.
+void html_cracks(std::ostream& html, const Report& rep) {
     html << "<h2>Crack patterns</h2>\n<p>Each case at its peak, at the instant its mode is judged "
             "(the first after the peak with the pieces apart, else the end: <code>fragkit classify "
             "--at judge</code>), and the classifier's view of that instant: the damage map in the "
             "loading plane with the traces its label rests on (<code>fragkit render --traces</code>; "
             "docs/crack-modes.md).</p>\n";
-    for (const Row& r : rows)
+    for (const Row& r : rep.rows)
         if (!r.crack_judge.empty())
             html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode_detail)
                  << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><p>judged at the instant "
                  << html_escape(r.judged_at.substr(r.judged_at.rfind("judge: ", 0) == 0 ? 7 : 0)) << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_judge << "\"> <img src=\"" << r.traces << "\"></div>\n";
+}
+
+// index.html: self-contained, the images beside it.
+void write_html(const Study& st, const Report& rep) {
+    const StudyArgs& a = st.args;
+    const fs::path& out = st.out;
+    std::ofstream html(out / "index.html");
+    html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>fragkit study</title><style>"
+            "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;margin:1em 0}"
+            "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+            "td:first-child{text-align:left}img{max-width:100%}.imgs img{width:32%}</style></head><body>\n";
+    html << "<h1>fragkit study: " << html_escape(a.dir) << "</h1>\n<p>" << st.total << " runs ("
+         << st.jobs.size() / a.seeds << " cases x " << a.seeds << " packing seed(s)); " << st.failed
+         << " failed; " << st.skipped << " reused from an earlier run of this study.</p>\n";
+    html << "<h2>Summary</h2><ul>";
+    for (const std::string& f : rep.findings) html << "<li>" << html_escape(f) << "</li>";
+    html << "</ul>\n";
+    if (rep.peaks_of.count("diametral_plate")) {
+        double tr = 0;
+        for (const Row& r : rep.rows) if (r.base == "diametral_plate") tr = r.travel;
+        char b[512];
+        std::snprintf(b, sizeof b, "<h2>Brazilian calibration</h2><p>diametral_plate: peak %.2f kN at %.3f mm of travel per platen; laboratory target 8.4 kN at 1.1 mm (%+.1f%% and %+.1f%%).</p>\n",
+                      mean_of(rep.peaks_of.at("diametral_plate")) / 1e3, tr * 1e3,
+                      100 * (mean_of(rep.peaks_of.at("diametral_plate")) / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
+        html << b;
+    }
+    html_series(html, a, rep);
+    html_weibull(html, rep);
+    html_criteria(html, rep, out);
+    html_cracks(html, rep);
     html << "</body></html>\n";
-    const json report = {{"cases", table}, {"findings", findings}, {"weibull", weibull},
-                         {"grain_strength_Pa", grain_strength}, {"runs", total}, {"failed", failed.load()},
-                         {"skipped", skipped.load()},
+}
+
+void study_command(const StudyArgs& a) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Study st(a);
+    if (!plan_study(a, st.jobs)) return;
+    fs::create_directories(st.out / "packings");
+    fs::create_directories(st.out / "cases");
+    st.cores = std::max(1u, std::thread::hardware_concurrency());
+    st.njobs = a.jobs > 0 ? a.jobs : std::min<int>(st.cores, st.jobs.size());
+    st.threads = std::max(1, st.cores / st.njobs);
+    st.total = static_cast<int>(st.jobs.size());
+    build_packings(st);
+    run_jobs(st);
+
+    Report rep;
+    rep.grain_strength = calibration_strength(st.jobs);
+    for (const Job& j : st.jobs) rep.rows.push_back(analyse(j, st.out, rep.grain_strength));  // serially: one EGL context
+    chart_series(rep, st.out);
+    fit_strengths(rep, a.seeds, st.jobs.front().spec.packing.diameter, st.out);
+    write_tables(rep, st.out);
+    write_findings(rep);
+    write_html(st, rep);
+    const json report = {{"cases", rep.table}, {"findings", rep.findings}, {"weibull", rep.weibull},
+                         {"grain_strength_Pa", rep.grain_strength}, {"runs", st.total}, {"failed", st.failed.load()},
+                         {"skipped", st.skipped.load()},
                          {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
-    std::ofstream(out / "results.json") << report.dump(2) << "\n";
+    std::ofstream(st.out / "results.json") << report.dump(2) << "\n";
     if (a.json) std::printf("%s\n", report.dump(2).c_str());
-    else std::printf("study: %d runs (%d reused, %d failed); report %s\n", total, skipped.load(),
-                     failed.load(), (out / "index.html").c_str());
-    if (failed) set_exit_code(1);
+    else std::printf("study: %d runs (%d reused, %d failed); report %s\n", st.total, st.skipped.load(),
+                     st.failed.load(), (st.out / "index.html").c_str());
+    if (st.failed) set_exit_code(1);
 }
 
 }  // namespace
