@@ -1,9 +1,11 @@
 #include "hull.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <array>
 
 namespace fragkit {
 
@@ -41,8 +43,35 @@ HullMeasure convex_hull(const std::vector<Vec3>& points) {
     if (d2 <= 1e-24 * d1 || d3 <= 1e-12 * std::sqrt(d1)) return m;
     CGAL::Surface_mesh<Point> mesh;
     CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-    m.volume = CGAL::to_double(CGAL::Polygon_mesh_processing::volume(mesh));
-    m.area = CGAL::to_double(CGAL::Polygon_mesh_processing::area(mesh));
+    // The hull's triangles in a canonical order before summing: the mesh's own face order
+    // follows where its elements were allocated, so summing in it moves the last digits of the
+    // area and volume with unrelated changes to the program. Each triangle starts at its
+    // smallest vertex (orientation kept), and the triangles are sorted.
+    using Triangle = std::array<Vec3, 3>;
+    auto less = [](const Vec3& a, const Vec3& b) { return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3); };
+    std::vector<Triangle> faces;
+    faces.reserve(mesh.number_of_faces());
+    for (const auto f : mesh.faces()) {
+        Triangle t;
+        int k = 0;
+        for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+            if (k == 3) break;  // convex_hull_3 gives triangles
+            const Point& q = mesh.point(v);
+            t[k++] = Vec3(q.x(), q.y(), q.z());
+        }
+        std::rotate(t.begin(), std::min_element(t.begin(), t.end(), less), t.end());
+        faces.push_back(t);
+    }
+    std::sort(faces.begin(), faces.end(), [&](const Triangle& a, const Triangle& b) {
+        return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), less);
+    });
+    // Area: half the cross products' norms; volume: the divergence theorem, each outward
+    // triangle with p0 a tetrahedron of signed volume (a - p0) . ((b - p0) x (c - p0)) / 6.
+    for (const Triangle& t : faces) {
+        const Vec3 a = t[0] - p0, b = t[1] - p0, c = t[2] - p0;
+        m.area += 0.5 * (b - a).cross(c - a).norm();
+        m.volume += a.dot(b.cross(c)) / 6;
+    }
     return m;
 }
 
