@@ -43,6 +43,134 @@ std::uint64_t fnv1a(const void* data, std::size_t n) {
 
 constexpr const char* kChecksum = "fnv1a64";
 
+// ---- the per-row datasets ------------------------------------------------------------------
+//
+// The time series and the break events are records, one per row; each of their datasets is
+// one Column below, named once for writing and reading: its name, its HDF5 type, the shape of
+// one row's values, and how they are taken from and put into a record. A new dataset is one
+// more line in the table (and a line in docs/history-format.md).
+
+enum class Stored { I64, I32, U8, F64 };  // every value passes through a double: exact for all
+
+hid_t native(Stored t) {
+    switch (t) {
+        case Stored::I64: return H5T_NATIVE_LLONG;
+        case Stored::I32: return H5T_NATIVE_INT;
+        case Stored::U8: return H5T_NATIVE_UCHAR;
+        case Stored::F64: break;
+    }
+    return H5T_NATIVE_DOUBLE;
+}
+
+// The counts a row's shape depends on.
+struct Extents {
+    hsize_t walls = 0, measures = 0;
+};
+
+template <class Rec>
+struct Column {
+    const char* name;
+    Stored type;
+    std::vector<hsize_t> (*shape)(const Extents&);  ///< one row's dimensions ({} for a scalar)
+    void (*get)(const Rec&, double* out);           ///< a row's values, in row-major order
+    void (*set)(Rec&, const double* in, const Extents&);
+    /// Whether a file has it: every format from 1, or only later ones (optional columns).
+    bool (*present)(long long version, const Extents&) = [](long long, const Extents&) { return true; };
+};
+
+std::vector<hsize_t> scalar(const Extents&) { return {}; }
+std::vector<hsize_t> vec3(const Extents&) { return {3}; }
+std::vector<hsize_t> per_wall(const Extents& e) { return {e.walls}; }
+std::vector<hsize_t> per_wall3(const Extents& e) { return {e.walls, 3}; }
+bool from_v3(long long v, const Extents&) { return v >= 3; }  // rigid motion
+
+const std::vector<Column<SeriesRow>>& series_columns() {
+    using R = SeriesRow;
+    static const std::vector<Column<R>> c = {
+        {"step", Stored::I64, scalar, [](const R& r, double* o) { *o = static_cast<double>(r.step); },
+         [](R& r, const double* i, const Extents&) { r.step = static_cast<long>(*i); }},
+        {"time", Stored::F64, scalar, [](const R& r, double* o) { *o = r.time; },
+         [](R& r, const double* i, const Extents&) { r.time = *i; }},
+        {"kinetic_energy", Stored::F64, scalar, [](const R& r, double* o) { *o = r.kinetic_energy; },
+         [](R& r, const double* i, const Extents&) { r.kinetic_energy = *i; }},
+        {"unbalanced_ratio", Stored::F64, scalar, [](const R& r, double* o) { *o = r.unbalanced_ratio; },
+         [](R& r, const double* i, const Extents&) { r.unbalanced_ratio = *i; }},
+        {"broken_tensile", Stored::I32, scalar, [](const R& r, double* o) { *o = r.broken_tensile; },
+         [](R& r, const double* i, const Extents&) { r.broken_tensile = static_cast<int>(*i); }},
+        {"broken_shear", Stored::I32, scalar, [](const R& r, double* o) { *o = r.broken_shear; },
+         [](R& r, const double* i, const Extents&) { r.broken_shear = static_cast<int>(*i); }},
+        {"wall_travel", Stored::F64, per_wall,
+         [](const R& r, double* o) { std::copy(r.travel.begin(), r.travel.end(), o); },
+         [](R& r, const double* i, const Extents& e) { r.travel.assign(i, i + e.walls); }},
+        {"wall_force", Stored::F64, per_wall,
+         [](const R& r, double* o) { std::copy(r.force.begin(), r.force.end(), o); },
+         [](R& r, const double* i, const Extents& e) { r.force.assign(i, i + e.walls); }},
+        {"wall_force_vector", Stored::F64, per_wall3,
+         [](const R& r, double* o) {
+             for (const Vec3& f : r.force_vector) o = std::copy(f.data(), f.data() + 3, o);
+         },
+         [](R& r, const double* i, const Extents& e) {
+             for (hsize_t w = 0; w < e.walls; ++w) r.force_vector.emplace_back(i[3 * w], i[3 * w + 1], i[3 * w + 2]);
+         }},
+        {"grain_drift", Stored::F64, [](const Extents&) { return std::vector<hsize_t>{2}; },
+         [](const R& r, double* o) { o[0] = r.drift_x, o[1] = r.drift_y; },
+         [](R& r, const double* i, const Extents&) { r.drift_x = i[0], r.drift_y = i[1]; }, from_v3},
+        {"grain_rotation", Stored::F64, scalar, [](const R& r, double* o) { *o = r.rotation; },
+         [](R& r, const double* i, const Extents&) { r.rotation = *i; }, from_v3},
+        {"measure_stress", Stored::F64, [](const Extents& e) { return std::vector<hsize_t>{e.measures, 6}; },
+         [](const R& r, double* o) {
+             for (const auto& s : r.stress) o = std::copy(s.begin(), s.end(), o);
+         },
+         [](R& r, const double* i, const Extents& e) {
+             for (hsize_t m = 0; m < e.measures; ++m) {
+                 std::array<double, 6> s;
+                 std::copy(i + 6 * m, i + 6 * m + 6, s.begin());
+                 r.stress.push_back(s);
+             }
+         },
+         [](long long, const Extents& e) { return e.measures > 0; }},  // runs with [[measure]]
+    };
+    return c;
+}
+
+const std::vector<Column<BondBreakEvent>>& event_columns() {
+    using E = BondBreakEvent;
+    static const std::vector<Column<E>> c = {
+        {"step", Stored::I64, scalar, [](const E& e, double* o) { *o = static_cast<double>(e.step); },
+         [](E& e, const double* i, const Extents&) { e.step = static_cast<long>(*i); }},
+        {"time", Stored::F64, scalar, [](const E& e, double* o) { *o = e.time; },
+         [](E& e, const double* i, const Extents&) { e.time = *i; }},
+        {"bond", Stored::I32, scalar, [](const E& e, double* o) { *o = e.bond; },
+         [](E& e, const double* i, const Extents&) { e.bond = static_cast<int>(*i); }},
+        {"ball_i", Stored::I32, scalar, [](const E& e, double* o) { *o = e.ball_i; },
+         [](E& e, const double* i, const Extents&) { e.ball_i = static_cast<int>(*i); }},
+        {"ball_j", Stored::I32, scalar, [](const E& e, double* o) { *o = e.ball_j; },
+         [](E& e, const double* i, const Extents&) { e.ball_j = static_cast<int>(*i); }},
+        {"mode", Stored::U8, scalar, [](const E& e, double* o) { *o = static_cast<double>(e.mode); },
+         [](E& e, const double* i, const Extents&) { e.mode = static_cast<BondState>(static_cast<int>(*i)); }},
+        {"sigma", Stored::F64, scalar, [](const E& e, double* o) { *o = e.sigma; },
+         [](E& e, const double* i, const Extents&) { e.sigma = *i; }},
+        {"tau", Stored::F64, scalar, [](const E& e, double* o) { *o = e.tau; },
+         [](E& e, const double* i, const Extents&) { e.tau = *i; }},
+        {"point", Stored::F64, vec3, [](const E& e, double* o) { std::copy(e.point.data(), e.point.data() + 3, o); },
+         [](E& e, const double* i, const Extents&) { e.point = Vec3(i[0], i[1], i[2]); }},
+        {"normal", Stored::F64, vec3, [](const E& e, double* o) { std::copy(e.normal.data(), e.normal.data() + 3, o); },
+         [](E& e, const double* i, const Extents&) { e.normal = Vec3(i[0], i[1], i[2]); }},
+    };
+    return c;
+}
+
+hsize_t count_of(const std::vector<hsize_t>& dims) {
+    hsize_t n = 1;
+    for (hsize_t d : dims) n *= d;
+    return n;
+}
+
+template <class T>
+std::vector<T> narrowed(const std::vector<double>& v) {
+    return std::vector<T>(v.begin(), v.end());
+}
+
 // ---- writing -------------------------------------------------------------------------------
 
 struct Writer {
@@ -75,6 +203,25 @@ struct Writer {
     void matrix3(hid_t loc, const char* name, const Eigen::Matrix3Xd& m) const {
         // Column-major 3 x N is row-major N x 3: the layout h5py users expect.
         dataset(loc, name, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(m.cols()), 3}, m.data());
+    }
+    // Every column of the records as one dataset each, rows first.
+    template <class Rec>
+    void records(hid_t loc, const std::vector<Column<Rec>>& columns, const std::vector<Rec>& rows,
+                 const Extents& e) const {
+        for (const Column<Rec>& c : columns) {
+            if (!c.present(kHistoryFormatVersion, e)) continue;
+            std::vector<hsize_t> dims = c.shape(e);
+            const hsize_t per_row = count_of(dims);
+            std::vector<double> v(rows.size() * per_row);
+            for (std::size_t k = 0; k < rows.size(); ++k) c.get(rows[k], v.data() + k * per_row);
+            dims.insert(dims.begin(), rows.size());
+            switch (c.type) {
+                case Stored::I64: dataset(loc, c.name, native(c.type), dims, narrowed<long long>(v).data()); break;
+                case Stored::I32: dataset(loc, c.name, native(c.type), dims, narrowed<int>(v).data()); break;
+                case Stored::U8: dataset(loc, c.name, native(c.type), dims, narrowed<unsigned char>(v).data()); break;
+                case Stored::F64: dataset(loc, c.name, native(c.type), dims, v.data()); break;
+            }
+        }
     }
     void attr(hid_t loc, const char* name, double v) const {
         Handle space(H5Screate(H5S_SCALAR), H5Sclose);
@@ -198,77 +345,14 @@ void write_file(const History& h, const std::string& path) {
             w.attr(mg, "radius", h.measures[k].radius);
         }
     }
+    const Extents extents{h.walls.size(), h.measures.size()};
     {
         Handle g(w.group(file, "series"), H5Gclose);
-        const hsize_t t = h.series.size(), nw = h.walls.size();
-        std::vector<long long> step;
-        std::vector<double> time, ke, ubf, travel, force, fvec, drift, rotation;
-        std::vector<int> bt, bs;
-        for (const SeriesRow& r : h.series) {
-            step.push_back(r.step);
-            drift.push_back(r.drift_x);
-            drift.push_back(r.drift_y);
-            rotation.push_back(r.rotation);
-            time.push_back(r.time);
-            ke.push_back(r.kinetic_energy);
-            ubf.push_back(r.unbalanced_ratio);
-            bt.push_back(r.broken_tensile);
-            bs.push_back(r.broken_shear);
-            for (hsize_t k = 0; k < nw; ++k) {
-                travel.push_back(r.travel.at(k));
-                force.push_back(r.force.at(k));
-                for (int d = 0; d < 3; ++d) fvec.push_back(r.force_vector.at(k)[d]);
-            }
-        }
-        w.column(g, "step", H5T_NATIVE_LLONG, step);
-        w.column(g, "time", H5T_NATIVE_DOUBLE, time);
-        w.column(g, "kinetic_energy", H5T_NATIVE_DOUBLE, ke);
-        w.column(g, "unbalanced_ratio", H5T_NATIVE_DOUBLE, ubf);
-        w.column(g, "broken_tensile", H5T_NATIVE_INT, bt);
-        w.column(g, "broken_shear", H5T_NATIVE_INT, bs);
-        w.dataset(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw}, travel.data());
-        w.dataset(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw}, force.data());
-        w.dataset(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3}, fvec.data());
-        w.dataset(g, "grain_drift", H5T_NATIVE_DOUBLE, {t, 2}, drift.data());
-        w.column(g, "grain_rotation", H5T_NATIVE_DOUBLE, rotation);
-        if (const hsize_t nm = h.measures.size(); nm > 0) {
-            std::vector<double> stress;
-            for (const SeriesRow& r : h.series)
-                for (hsize_t k = 0; k < nm; ++k)
-                    stress.insert(stress.end(), r.stress.at(k).begin(), r.stress.at(k).end());
-            w.dataset(g, "measure_stress", H5T_NATIVE_DOUBLE, {t, nm, 6}, stress.data());
-        }
+        w.records(g, series_columns(), h.series, extents);
     }
     {
         Handle g(w.group(file, "events"), H5Gclose);
-        std::vector<long long> step;
-        std::vector<double> time, sigma, tau;
-        std::vector<int> bond, bi, bj;
-        std::vector<unsigned char> mode;
-        Eigen::Matrix3Xd point(3, h.events.size()), normal(3, h.events.size());
-        for (std::size_t k = 0; k < h.events.size(); ++k) {
-            const BondBreakEvent& e = h.events[k];
-            step.push_back(e.step);
-            time.push_back(e.time);
-            bond.push_back(e.bond);
-            bi.push_back(e.ball_i);
-            bj.push_back(e.ball_j);
-            mode.push_back(static_cast<unsigned char>(e.mode));
-            sigma.push_back(e.sigma);
-            tau.push_back(e.tau);
-            point.col(k) = e.point;
-            normal.col(k) = e.normal;
-        }
-        w.column(g, "step", H5T_NATIVE_LLONG, step);
-        w.column(g, "time", H5T_NATIVE_DOUBLE, time);
-        w.column(g, "bond", H5T_NATIVE_INT, bond);
-        w.column(g, "ball_i", H5T_NATIVE_INT, bi);
-        w.column(g, "ball_j", H5T_NATIVE_INT, bj);
-        w.column(g, "mode", H5T_NATIVE_UCHAR, mode);
-        w.column(g, "sigma", H5T_NATIVE_DOUBLE, sigma);
-        w.column(g, "tau", H5T_NATIVE_DOUBLE, tau);
-        w.matrix3(g, "point", point);
-        w.matrix3(g, "normal", normal);
+        w.records(g, event_columns(), h.events, extents);
     }
     {
         Handle g(w.group(file, "snapshots"), H5Gclose);
@@ -346,6 +430,29 @@ struct Reader {
             fail(std::string("dataset '") + name + "': unreadable checksum");
         if (stored != fnv1a(out.data(), out.size() * sizeof(T)))
             fail(std::string("dataset '") + name + "' is corrupted (its checksum does not match its data)");
+        return out;
+    }
+
+    // The records of a group, column by column: `rows` of them, as long as its first column.
+    template <class Rec>
+    std::vector<Rec> records(hid_t loc, const std::vector<Column<Rec>>& columns, long long version,
+                             const Extents& e) const {
+        const hsize_t rows = length(loc, columns.front().name);
+        std::vector<Rec> out(rows);
+        for (const Column<Rec>& c : columns) {
+            if (!c.present(version, e)) continue;
+            std::vector<hsize_t> dims = c.shape(e);
+            const hsize_t per_row = count_of(dims);
+            dims.insert(dims.begin(), rows);
+            std::vector<double> v;
+            switch (c.type) {
+                case Stored::I64: { const auto t = read<long long>(loc, c.name, native(c.type), dims); v.assign(t.begin(), t.end()); break; }
+                case Stored::I32: { const auto t = read<int>(loc, c.name, native(c.type), dims); v.assign(t.begin(), t.end()); break; }
+                case Stored::U8: { const auto t = read<unsigned char>(loc, c.name, native(c.type), dims); v.assign(t.begin(), t.end()); break; }
+                case Stored::F64: v = read<double>(loc, c.name, native(c.type), dims); break;
+            }
+            for (hsize_t k = 0; k < rows; ++k) c.set(out[k], v.data() + k * per_row, e);
+        }
         return out;
     }
 
@@ -548,72 +655,20 @@ History read_history(const std::string& path) {
             h.measures.push_back({r.attr_str(mg, "name"), r.attr_vec(mg, "centre"), r.attr(mg, "radius")});
         }
     }
+    const Extents extents{nw, nm};
     {
         Handle g(r.group(file, "series"), H5Gclose);
-        const hsize_t t = r.length(g, "step");
-        const auto step = r.read<long long>(g, "step", H5T_NATIVE_LLONG, {t});
-        const auto time = r.read<double>(g, "time", H5T_NATIVE_DOUBLE, {t});
-        const auto ke = r.read<double>(g, "kinetic_energy", H5T_NATIVE_DOUBLE, {t});
-        const auto ubf = r.read<double>(g, "unbalanced_ratio", H5T_NATIVE_DOUBLE, {t});
-        const auto bt = r.read<int>(g, "broken_tensile", H5T_NATIVE_INT, {t});
-        const auto bs = r.read<int>(g, "broken_shear", H5T_NATIVE_INT, {t});
-        const auto travel = r.read<double>(g, "wall_travel", H5T_NATIVE_DOUBLE, {t, nw});
-        const auto force = r.read<double>(g, "wall_force", H5T_NATIVE_DOUBLE, {t, nw});
-        const auto fvec = r.read<double>(g, "wall_force_vector", H5T_NATIVE_DOUBLE, {t, nw, 3});
-        const auto stress = nm ? r.read<double>(g, "measure_stress", H5T_NATIVE_DOUBLE, {t, nm, 6})
-                               : std::vector<double>{};
-        const auto drift = v3 ? r.read<double>(g, "grain_drift", H5T_NATIVE_DOUBLE, {t, 2})
-                              : std::vector<double>{};
-        const auto rotation = v3 ? r.read<double>(g, "grain_rotation", H5T_NATIVE_DOUBLE, {t})
-                                 : std::vector<double>{};
-        for (hsize_t k = 0; k < t; ++k) {
-            SeriesRow row;
-            row.step = step[k];
-            row.time = time[k];
-            row.kinetic_energy = ke[k];
-            row.unbalanced_ratio = ubf[k];
-            row.broken_tensile = bt[k];
-            row.broken_shear = bs[k];
-            if (v3) {
-                row.drift_x = drift[2 * k];
-                row.drift_y = drift[2 * k + 1];
-                row.rotation = rotation[k];
-            }
-            for (hsize_t w = 0; w < nw; ++w) {
-                row.travel.push_back(travel[k * nw + w]);
-                row.force.push_back(force[k * nw + w]);
-                row.force_vector.emplace_back(fvec[(k * nw + w) * 3], fvec[(k * nw + w) * 3 + 1],
-                                              fvec[(k * nw + w) * 3 + 2]);
-            }
-            for (hsize_t m = 0; m < nm; ++m) {
-                std::array<double, 6> s;
-                for (int c = 0; c < 6; ++c) s[c] = stress[(k * nm + m) * 6 + c];
-                row.stress.push_back(s);
-            }
-            h.series.push_back(std::move(row));
-        }
+        h.series = r.records(g, series_columns(), version, extents);
     }
     {
         Handle g(r.group(file, "events"), H5Gclose);
-        const hsize_t e = r.length(g, "step");
-        const auto step = r.read<long long>(g, "step", H5T_NATIVE_LLONG, {e});
-        const auto time = r.read<double>(g, "time", H5T_NATIVE_DOUBLE, {e});
-        const auto bond = r.read<int>(g, "bond", H5T_NATIVE_INT, {e});
-        const auto bi = r.read<int>(g, "ball_i", H5T_NATIVE_INT, {e});
-        const auto bj = r.read<int>(g, "ball_j", H5T_NATIVE_INT, {e});
-        const auto mode = r.read<unsigned char>(g, "mode", H5T_NATIVE_UCHAR, {e});
-        const auto sigma = r.read<double>(g, "sigma", H5T_NATIVE_DOUBLE, {e});
-        const auto tau = r.read<double>(g, "tau", H5T_NATIVE_DOUBLE, {e});
-        const Eigen::Matrix3Xd point = r.matrix3(g, "point", e);
-        const Eigen::Matrix3Xd normal = r.matrix3(g, "normal", e);
-        for (hsize_t k = 0; k < e; ++k) {
-            if (bond[k] < 0 || bond[k] >= static_cast<int>(nb))
+        h.events = r.records(g, event_columns(), version, extents);
+        for (std::size_t k = 0; k < h.events.size(); ++k) {
+            const BondBreakEvent& e = h.events[k];
+            if (e.bond < 0 || e.bond >= static_cast<int>(nb))
                 r.fail("event " + std::to_string(k) + " names a bond that does not exist");
-            if (mode[k] < 1 || mode[k] > 3)
+            if (e.mode < BondState::BrokenTensile || e.mode > BondState::BrokenUnspecified)
                 r.fail("event " + std::to_string(k) + " has an unknown break mode");
-            h.events.push_back({step[k], time[k], bond[k], bi[k], bj[k],
-                                static_cast<BondState>(mode[k]), point.col(k), normal.col(k),
-                                sigma[k], tau[k]});
         }
     }
     {
