@@ -66,4 +66,21 @@ double second_piece_share(const std::vector<int>& bond_i, const std::vector<int>
     return m[1] / total;
 }
 
+/// Each ball's mass if it belongs to the heaviest component, else 0: weights that follow the
+/// grain itself and leave out the chips and single balls that have flown off it.
+template <class Flags, class Masses>
+std::vector<double> largest_piece_masses(const std::vector<int>& bond_i, const std::vector<int>& bond_j,
+                                         const Flags& intact, const Masses& mass) {
+    const int n = static_cast<int>(mass.size());
+    int count = 0;
+    const std::vector<int> comp = connected_components(n, bond_i, bond_j, intact, &count);
+    std::vector<double> m(count, 0.0);
+    for (int k = 0; k < n; ++k) m[comp[k]] += mass[k];
+    const int largest = static_cast<int>(std::max_element(m.begin(), m.end()) - m.begin());
+    std::vector<double> out(n, 0.0);
+    for (int k = 0; k < n; ++k)
+        if (comp[k] == largest) out[k] = mass[k];
+    return out;
+}
+
 }  // namespace fragkit

@@ -105,7 +105,10 @@ Snapshot take_snapshot(const Simulation& sim, const char* label, int top) {
 SeriesRow sample(const Simulation& sim, const std::vector<MeasureSphere>& spheres,
                  const History& h) {
     SeriesRow r;
-    const RigidMotion rm = rigid_motion(h.x0, sim.balls.x, h.mass);
+    // The grain's motion is its largest piece's: the debris a knife edge throws off at ~10 m/s
+    // would move the centroid of all the balls by millimetres while the grain stays put.
+    const std::vector<double> piece = largest_piece_masses(sim.bonds.i, sim.bonds.j, intact_flags(sim), h.mass);
+    const RigidMotion rm = rigid_motion(h.x0, sim.balls.x, Eigen::Map<const Eigen::VectorXd>(piece.data(), piece.size()));
     r.drift_x = rm.dx;
     r.drift_y = rm.dy;
     r.rotation = rm.rotation;

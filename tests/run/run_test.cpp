@@ -385,6 +385,25 @@ TEST(RigidMotion, RecoversAPlantedTranslationAndRotation) {
     EXPECT_NEAR(r.drift(), std::sqrt(5e-6), 1e-15);
 }
 
+TEST(RigidMotion, TheGrainIsItsLargestPieceNotTheDebrisFlyingOff) {
+    // Four bonded balls at rest and a fifth, unbonded, thrown 2 m away: the centroid of all
+    // five moves 0.4 m; the grain (the heaviest bonded piece) has not moved at all.
+    Eigen::Matrix3Xd x0 = Eigen::Matrix3Xd::Zero(3, 5);
+    x0.row(0) << 0, 1e-3, 0, 1e-3, 5e-4;
+    x0.row(1) << 0, 0, 1e-3, 1e-3, 5e-4;
+    Eigen::Matrix3Xd x = x0;
+    x(0, 4) += 2.0;
+    const Eigen::VectorXd m = Eigen::VectorXd::Ones(5);
+    const std::vector<int> bi{0, 1, 2, 3}, bj{1, 3, 0, 2};
+    const std::vector<std::uint8_t> intact{1, 1, 1, 1};
+    EXPECT_NEAR(rigid_motion(x0, x, m).dx, 0.4, 1e-12);
+    const std::vector<double> piece = largest_piece_masses(bi, bj, intact, m);
+    EXPECT_EQ(piece, (std::vector<double>{1, 1, 1, 1, 0}));
+    const RigidMotion r = rigid_motion(x0, x, Eigen::Map<const Eigen::VectorXd>(piece.data(), 5));
+    EXPECT_EQ(r.drift(), 0.0);
+    EXPECT_EQ(r.rotation, 0.0);
+}
+
 TEST(EscapeGuard, FrictionlessCylindersOffTheDiameterLetTheGrainEscapeAndAreStopped) {
     // Two frictionless convex walls 2 deg off a diameter push the grain sideways; the guard
     // stops the run once its centroid has moved 2% of the 20 mm diameter (0.4 mm), well
@@ -400,8 +419,10 @@ TEST(EscapeGuard, FrictionlessCylindersOffTheDiameterLetTheGrainEscapeAndAreStop
     const SeriesRow& last = h.series.back();
     EXPECT_GT(std::hypot(last.drift_x, last.drift_y), 0.02 * 0.02);
     EXPECT_LT(last.travel[h.top_wall], 0.0015);
-    // The series' drift is the rigid motion of the end snapshot.
-    const RigidMotion rm = rigid_motion(h.x0, h.snapshot("end")->x, h.mass);
+    // The series' drift is the rigid motion of the end snapshot's largest piece.
+    const Snapshot& end = *h.snapshot("end");
+    const std::vector<double> piece = largest_piece_masses(h.bond_i, h.bond_j, end.intact, h.mass);
+    const RigidMotion rm = rigid_motion(h.x0, end.x, Eigen::Map<const Eigen::VectorXd>(piece.data(), piece.size()));
     EXPECT_DOUBLE_EQ(rm.dx, last.drift_x);
     EXPECT_DOUBLE_EQ(rm.rotation, last.rotation);
     EXPECT_DOUBLE_EQ(h.walls[0].friction, 0.0);
