@@ -76,6 +76,7 @@ Trace follow(const CrackData& data, const Geometry& g, int total_broken, double 
     const int nm = 2 * J + 2;  // half-bins m in [-J-1, J], stored at m + J + 1
     const double ux = ex / len, uy = ey / len;
     std::vector<int> tot(ns * nm, 0), brk(ns * nm, 0), sep(ns * nm, 0);
+    std::vector<std::pair<int, int>> broken_at;  // (bond, slice * nm + half-bin) of the corridor's broken bonds
     for (int b = 0; b < data.bonds(); ++b) {
         const double rx = data.bond_x[b] - ax, ry = data.bond_y[b] - ay;
         const double along = rx * ux + ry * uy;
@@ -87,6 +88,7 @@ Trace follow(const CrackData& data, const Geometry& g, int total_broken, double 
         ++tot[k];
         if (!data.broken[b]) continue;
         ++brk[k];
+        broken_at.push_back({b, k});
         sep[k] += data.fragment_i[b] != data.fragment_j[b] && data.fragment_i[b] >= 0 && data.fragment_j[b] >= 0;
     }
     const int nw = 2 * J + 1;
@@ -168,6 +170,24 @@ Trace follow(const CrackData& data, const Geometry& g, int total_broken, double 
         broken_on_path += broken_in[k];
     }
     close_gap(ns);
+    // The opening: broken bonds in the path's cracked windows (half-bins path - 1 and path).
+    {
+        const double line_normal = std::atan2(ux, -uy);  // the line's normal, (-uy, ux)
+        double sum = 0;
+        int count = 0;
+        for (const auto& [b, k] : broken_at) {
+            const int i = k / nm, m = k % nm - J - 1;
+            if (!cracked[i * nw + path[i]] || (m != path[i] - J - 1 && m != path[i] - J)) continue;
+            if (!std::isfinite(data.normal_deg[b])) continue;
+            bool at_contact = false;  // a contact's crushed cone breaks bonds every way
+            for (double a : data.contact_angles_deg)
+                at_contact |= std::hypot(data.bond_x[b] - g.px(a), data.bond_y[b] - g.py(a)) <= kContactZone * 2 * g.R;
+            if (at_contact) continue;
+            sum += std::abs(std::cos(data.normal_deg[b] * kPi / 180 - line_normal));
+            ++count;
+        }
+        t.opening = count ? sum / count : 0;
+    }
     t.coverage = t.slices ? static_cast<double>(t.cracked) / t.slices : 0;
     if (!t.path.empty()) {
         t.start = t.path.front();
@@ -327,6 +347,16 @@ CrackReport classify(const CrackData& data) {
         return k < 0 ? 0.0 : r.candidates[k].coverage;
     };
     auto is_trace = [&](const char* kind, int from, int to) { return find(r.traces, kind, from, to) >= 0; };
+    auto share_of = [&](const char* kind, int from, int to) {
+        const int k = find(r.traces, kind, from, to);
+        return k < 0 ? 0.0 : r.traces[k].broken_share;
+    };
+    // A diameter's crack that branches into the other two contacts (kBranchShare).
+    auto is_y = [&](int a, int b, int e) {
+        const double weakest = std::min({share_of("chord", a, b), share_of("chord", b, e), share_of("chord", a, e)});
+        const double stem = std::max({share_of("diameter", a, -1), share_of("diameter", b, -1), share_of("diameter", e, -1)});
+        return weakest < kBranchShare * stem;
+    };
     auto use = [&](const char* kind, int from, int to) {
         if (const int k = find(r.traces, kind, from, to); k >= 0) r.used.push_back(k);
     };
@@ -383,7 +413,8 @@ CrackReport classify(const CrackData& data) {
         for (int a = 0; a < nc; ++a)
             for (int b = a + 1; b < nc; ++b)
                 for (int e = b + 1; e < nc; ++e)
-                    if (is_trace("chord", a, b) && is_trace("chord", b, e) && is_trace("chord", a, e)) {
+                    if (is_trace("chord", a, b) && is_trace("chord", b, e) && is_trace("chord", a, e) &&
+                        !is_y(a, b, e)) {
                         const double worst = std::min({coverage_of("chord", a, b), coverage_of("chord", b, e),
                                                        coverage_of("chord", a, e)});
                         if (worst > best_tri) best_tri = worst, tri = {a, b, e};

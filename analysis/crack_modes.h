@@ -62,6 +62,10 @@ struct Trace {
     double mean_offset = 0, max_offset = 0;  ///< of the cracked windows from the ideal line [m]
     int starts_at = -1, ends_at = -1;  ///< contacts within kContactTolerance x D of each end
     double broken_share = 0;     ///< share of all broken bonds lying in its cracked windows
+    /// Mean |cos| between the in-plane normals of the broken bonds in its cracked windows (away
+    /// from the contact zones) and the line's normal: a tensile crack breaks the bonds that
+    /// cross it (toward 1), damage with no direction gives 2/pi = 0.64 [-]
+    double opening = 0;
     double gap = 0;              ///< its longest run of uncracked slices [m]
     TracePoint gap_at{0, 0};     ///< that run's middle, on the path
 };
@@ -126,6 +130,12 @@ inline constexpr double kOppositeDeg = 150;
 /// A chord between contacts this far apart that is the only chord crack splits the grain as
 /// a diameter does (three contacts at alpha 45-60 deg: top to one bottom contact) [deg].
 inline constexpr double kSplitDeg = 120;
+/// Three chord traces make a triangle only if its weakest chord holds at least this share of
+/// the breaks of a diameter trace from one of its contacts; else they are that diameter's
+/// crack branching near the far side into the other two contacts (a Y), diametral. In the
+/// labelled runs the triangles' weakest chord holds 0.8-1.4x the diameter's breaks (which are
+/// then the wedge under the top plate), the Y's 0.15x (set on those runs, not blind).
+inline constexpr double kBranchShare = 0.5;
 /// A one-diameter cell is heavily broken at this share (the damage map's darkest shade). A
 /// grain with kCrushedArea of its section and kCrushedRim of its surface ring so is crushed
 /// all round: the eight-contact grains; the most damaged patterned grains (square,

@@ -119,6 +119,7 @@ json trace_json(const Trace& t) {
             {"starts_at_contact", contact(t.starts_at)},
             {"ends_at_contact", contact(t.ends_at)},
             {"broken_share", t.broken_share},
+            {"opening", t.opening},
             {"longest_gap_m", t.gap},
             {"path_m", path}};
 }
@@ -221,8 +222,8 @@ void classify_command(const Args& a) {
         for (const Trace& k : c.traces) traced |= k.kind == t.kind && k.from == t.from && k.to == t.to;
         std::printf("  %-28s coverage %.2f%s", name(t).c_str(), t.coverage, traced ? "  CRACK" : "");
         if (traced)
-            std::printf(" (%.1f mm long, mean offset %.1f mm, %.0f%% of the breaks)", 1e3 * t.length,
-                        1e3 * t.mean_offset, 100 * t.broken_share);
+            std::printf(" (%.1f mm long, mean offset %.1f mm, %.0f%% of the breaks, opening %.2f)",
+                        1e3 * t.length, 1e3 * t.mean_offset, 100 * t.broken_share, t.opening);
         std::printf("\n");
     }
     std::printf("  broken %d (tensile %d, shear %d, mode not recorded %d), ring share %.2f, "
@@ -324,7 +325,7 @@ void add_analysis(CLI::App& app) {
         CLI::App* cmd = with_history(app, "fragments", "count fragments (bond-graph components)", a);
         cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
-            ->capture_default_str();
+            ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
         auto* j = cmd->add_flag("--json", a->json, "JSON output");
         cmd->add_flag("--csv", a->csv, "one CSV row per fragment")->excludes(j);
         cmd->callback([a] { fragments_command(*a); });
@@ -337,7 +338,7 @@ void add_analysis(CLI::App& app) {
             ->required();
         cmd->add_option("--at", a->at, "judge (the first instant after the peak with the pieces apart; else the end) | peak | end | start | snapshot N | a time in s")->capture_default_str();
         cmd->add_option("--min-fraction", a->min_fraction, "mass fraction of a main fragment")
-            ->capture_default_str();
+            ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
         cmd->add_flag("--json", a->json, "JSON output");
         cmd->add_option("--save-data", a->save_data,
                         "also save the classifier's input as DIR/NAME (NAME.txt, and the "
@@ -349,7 +350,8 @@ void add_analysis(CLI::App& app) {
         CLI::App* cmd = with_history(app, "criteria", "compare the failure with published criteria", a);
         cmd->add_option("--strength", a->strength,
                         "grain diametral strength sigma_c [Pa] (default: from the run if "
-                        "diametral, else the 8.4 kN laboratory target)");
+                        "diametral, else the 8.4 kN laboratory target)")
+            ->check(CLI::PositiveNumber);
         cmd->add_flag("--json", a->json, "JSON output");
         cmd->callback([a] { criteria_command(*a); });
     }
