@@ -1,5 +1,7 @@
 #include "packing.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <random>
 
@@ -7,6 +9,13 @@
 
 namespace fragkit {
 namespace {
+
+// run_memory_bytes. The largest resident size of `fragkit run --threads 1` (/usr/bin/time -v)
+// a few steps past settling on the 60 mm grain: 51.5 MB with 7200 balls, 123.8 MB with 57600
+// (1.5 mm balls), so 1430 B a ball over 41 MB; a whole run's history adds about 400 B a ball
+// (three_alpha60_plate's 7200-ball history is 2.8 MB).
+constexpr double kRunBytesFixed = 41e6;
+constexpr double kRunBytesPerBall = 1830;
 
 std::vector<WallDef> vessel(const PackingParams& p) {
     std::vector<WallDef> walls;
@@ -105,18 +114,31 @@ double vessel_volume(const PackingParams& p) {
     return 0;
 }
 
+double packing_ball_count(const PackingParams& p) {
+    // Mean ball volume for radii uniform in r0 (1 +/- spread): E[r^3] over that interval.
+    const double r0 = p.ball_radius, spread = p.radius_spread;
+    const double lo = r0 * (1 - spread), hi = r0 * (1 + spread);
+    const double mean_r3 = spread > 0 ? (std::pow(hi, 4) - std::pow(lo, 4)) / (4 * (hi - lo)) : r0 * r0 * r0;
+    return (1.0 - p.porosity) * vessel_volume(p) / (4.0 / 3.0 * kPi * mean_r3);
+}
+
+double run_memory_bytes(double balls) {
+    return kRunBytesFixed + kRunBytesPerBall * balls;
+}
+
+double machine_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
+
 Packing make_packing(const PackingParams& params, const LinearContact::Params& contact,
                      const PackingProgress& progress) {
     const auto t0 = std::chrono::steady_clock::now();
     std::mt19937_64 rng(params.seed);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     const double r0 = params.ball_radius, spread = params.radius_spread;
-    // Mean ball volume for radii uniform in r0 (1 +/- spread): E[r^3] over that interval.
     const double lo = r0 * (1 - spread), hi = r0 * (1 + spread);
-    const double mean_r3 = spread > 0 ? (std::pow(hi, 4) - std::pow(lo, 4)) / (4 * (hi - lo))
-                                      : r0 * r0 * r0;
-    const int n = static_cast<int>(std::lround((1.0 - params.porosity) * vessel_volume(params) /
-                                               (4.0 / 3.0 * kPi * mean_r3)));
+    const int n = static_cast<int>(std::lround(packing_ball_count(params)));
     FRAGKIT_ASSERT(n > 0);
     std::vector<Vec3> centres;
     std::vector<double> radii;

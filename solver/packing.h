@@ -56,4 +56,15 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
 /// Grain volume of the vessel [m^3].
 double vessel_volume(const PackingParams& params);
 
+/// The number of balls make_packing puts in the vessel: N = (1 - n) V / mean ball volume
+/// (a double, so that a grain too fine to build can still be counted and refused).
+double packing_ball_count(const PackingParams& params);
+
+/// The memory a run of N balls needs, with its packing and history, measured on the reference
+/// grain at two ball sizes (docs/case-format.md, "Limits") [bytes].
+double run_memory_bytes(double balls);
+
+/// This machine's physical memory [bytes] (0 if it cannot be told).
+double machine_memory_bytes();
+
 }  // namespace fragkit

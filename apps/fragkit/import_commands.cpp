@@ -110,12 +110,14 @@ void add_import(CLI::App& app) {
         cmd->add_option("--interaction-factor", a->interaction_factor,
                         "YADE's bond rule: bonds where distance <= F (r1 + r2) "
                         "(the run's interactionDetectionFactor)")
-            ->capture_default_str();
-        cmd->add_option("--gap", a->gap, "use fragkit's bond rule instead: surface gap <= G [m]");
-        cmd->add_option("--density", a->density, "ball density for masses [kg/m^3]")->capture_default_str();
+            ->check(CLI::PositiveNumber)->capture_default_str();
+        cmd->add_option("--gap", a->gap, "use fragkit's bond rule instead: surface gap <= G [m]")
+            ->check(CLI::NonNegativeNumber);
+        cmd->add_option("--density", a->density, "ball density for masses [kg/m^3]")
+            ->check(CLI::PositiveNumber)->capture_default_str();
         cmd->add_option("--match-radius", a->match_radius,
                         "a crack matches a bond within this many mean radii of it")
-            ->capture_default_str();
+            ->check(CLI::PositiveNumber)->capture_default_str();
         cmd->callback([a] { import_command("yade", *a); });
     }
     {
@@ -131,7 +133,8 @@ void add_import(CLI::App& app) {
         cmd->add_option("--columns", a->columns,
                         "the dump's columns as fix store/local keywords, comma-separated "
                         "(default: the ITEM: ENTRIES header's names)");
-        cmd->add_option("--dt", a->dt, "time step [s] for break times when the dump has no time column");
+        cmd->add_option("--dt", a->dt, "time step [s] for break times when the dump has no time column")
+            ->check(CLI::PositiveNumber);
         cmd->callback([a] { import_command("lammps", *a); });
     }
 }

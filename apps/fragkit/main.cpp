@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // CLI11 prints the message (or the help); any command-line mistake is bad input: 2.
+        return app.exit(e) == 0 ? 0 : 2;
     }
     return fragkit::cli::exit_code();
 }

@@ -407,13 +407,13 @@ void add_calibrate(CLI::App& app) {
                                           "(moduli and tensile strength)")
         ->check(CLI::IsMember({"radius", "moduli"}))
         ->capture_default_str();
-    cmd->add_option("--peak", args->target.peak_load, "target peak load [N]")->capture_default_str();
+    cmd->add_option("--peak", args->target.peak_load, "target peak load [N]")->check(CLI::PositiveNumber)->capture_default_str();
     cmd->add_option("--travel", args->target.travel_at_peak, "target travel at peak per platen [m]")
-        ->capture_default_str();
-    cmd->add_option("--tolerance", args->target.tolerance, "relative tolerance")->capture_default_str();
-    cmd->add_option("--max-iterations", args->target.max_iterations, "run limit")->capture_default_str();
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--tolerance", args->target.tolerance, "relative tolerance")->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+    cmd->add_option("--max-iterations", args->target.max_iterations, "run limit")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--work-dir", args->work_dir, "where the runs' histories go (default OUT.runs)");
-    cmd->add_option("--threads", args->threads, "OpenMP threads");
+    cmd->add_option("--threads", args->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
     cmd->add_flag("--json", args->json, "print the iterations as JSON");
     cmd->callback([args] { calibrate_command(*args); });
 }
@@ -432,7 +432,7 @@ void add_run(CLI::App& app) {
                     "last checkpoint; the result is bitwise the uninterrupted run's")
         ->check(CLI::ExistingDirectory);
     cmd->add_flag("--json", args->json, "print the summary as JSON");
-    cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)");
+    cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
     cmd->callback([args] { run_command(*args); });
 }
 
@@ -451,7 +451,7 @@ void add_pack(CLI::App& app) {
     cmd->add_option("--axis", args->axis, "the imported list's grain axis (fragkit's is z)")
         ->check(CLI::IsMember({"x", "y", "z"}))
         ->capture_default_str();
-    cmd->add_option("--gap", args->gap, "bond installation gap for --import [m]")->capture_default_str();
+    cmd->add_option("--gap", args->gap, "bond installation gap for --import [m]")->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd->add_option("--export-axis", args->export_axis, "grain axis of the written list")
         ->check(CLI::IsMember({"x", "y", "z"}))
         ->capture_default_str();

@@ -727,7 +727,8 @@ void add_study(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("study", "run every case in a directory and write a report");
     cmd->add_option("dir", a->dir, "directory of case files (cases/study)")->required();
     cmd->add_option("-o,--out", a->out, "report directory")->required();
-    cmd->add_option("--jobs", a->jobs, "cases run at once (default: cores, or cases if fewer)");
+    cmd->add_option("--jobs", a->jobs, "cases run at once (default: cores, or cases if fewer)")
+        ->check(CLI::Range(1, 4096));
     cmd->add_option("--seeds", a->seeds, "independent packings per case (Weibull statistics)")
         ->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_flag("--json", a->json, "print the results as JSON");

@@ -202,6 +202,8 @@ private:
 };
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Ball and bond indices are ints: no grain of more balls than this can be built.
+constexpr double kMaxBalls = 2.0e9;
 
 void read_grain(Keys& k, CaseSpec& c) {
     PackingParams& p = c.packing;
@@ -229,6 +231,19 @@ void read_grain(Keys& k, CaseSpec& c) {
         const std::string owner = r.path ? *r.path : k.path();
         if (file.is_relative())
             c.packing_file = (fs::path(owner).parent_path() / file).lexically_normal().string();
+    }
+    if (c.packing_file.empty()) {  // refused here, before packing starts to fill the memory
+        const double balls = packing_ball_count(p), need = run_memory_bytes(balls), have = machine_memory_bytes();
+        if (balls > kMaxBalls || (have > 0 && need > have)) {
+            char msg[320];
+            std::snprintf(msg, sizeof msg,
+                          "the grain would hold about %.3g balls (%.0f mm grain, %.3g mm balls), and a run of "
+                          "them needs about %.3g GiB; this machine has %.3g GiB (at most %.3g balls): use "
+                          "larger balls or a smaller grain",
+                          balls, 1e3 * p.diameter, 2e3 * p.ball_radius, need / 1073741824.0, have / 1073741824.0,
+                          std::min(kMaxBalls, (have - run_memory_bytes(0)) / (run_memory_bytes(1) - run_memory_bytes(0))));
+            k.fail(k.get("ball_diameter"), "ball_diameter", msg);
+        }
     }
     c.packing_axes = parse_axis(k.text("packing_axis", "z", {"z", "y", "x"}));
     c.rotation_deg = k.number("rotation_deg", 0.0, -360, 360, false, " [deg]");

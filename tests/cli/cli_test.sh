@@ -119,6 +119,12 @@ set -e
 check "a bad case file stops before any work, with its location"
 
 set +e
+"$F" run "$T/small.toml" -o "$T/neg_out" --threads -3 2> "$T/neg.err"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q -- "--threads: Value -3 not in range" "$T/neg.err" && [ ! -e "$T/neg_out" ]
+check "a numeric option out of range exits 2 before any work"
+
+set +e
 "$F" fragments "$T/small.toml" 2> "$T/notah5.err"; rc=$?
 set -e
 [ $rc -eq 2 ] && grep -q "not an HDF5 file" "$T/notah5.err"

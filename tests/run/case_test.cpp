@@ -45,6 +45,24 @@ TEST(CaseFile, SmallCaseParsesWithDefaults) {
     EXPECT_EQ(c.walls[1].kind, ContactKind::Plate);
 }
 
+TEST(CaseFile, AGrainTooFineForThisMachineIsRefusedBeforePacking) {
+    // 10 um balls in the 60 mm grain: about 2e11 balls, far past any memory. The estimate is
+    // the measured one (packing.cpp); the message gives the count, the need and the limit.
+    const std::string text = "name = \"fine\"\n[grain]\ndiameter = 0.06\nheight = 0.06\nball_diameter = 1e-5\n"
+                             "[[walls]]\nkind = \"plate\"\nangle_deg = 90\n[[walls]]\nkind = \"plate\"\nangle_deg = 270\n";
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("case.toml:5:"), std::string::npos) << e;
+    EXPECT_NE(e.find("grain.ball_diameter"), std::string::npos) << e;
+    EXPECT_NE(e.find("1.94e+11 balls"), std::string::npos) << e;
+    EXPECT_NE(e.find("GiB"), std::string::npos) << e;
+    // (1 - n) V / v_ball: 0.6 x pi (10 mm)^2 (12 mm) / (4/3 pi (1.5 mm)^3) = 160.
+    EXPECT_NEAR(packing_ball_count(parse_case(test::small_case_text(), "case.toml").packing), 160, 1e-9);
+    // The reference grain's 7200 balls need about 54 MB by the estimate (51.5 MB measured).
+    PackingParams ref;
+    EXPECT_NEAR(packing_ball_count(ref), 7200, 1);
+    EXPECT_NEAR(run_memory_bytes(7200) / 1e6, 54, 1);
+}
+
 TEST(CaseFile, SumOrderIsPairOrReversed) {
     EXPECT_TRUE(parse_case(test::small_case_text(), "case.toml").run.reversed_sums);  // default
     EXPECT_TRUE(parse_case(test::small_case_text() + "sum_order = \"reversed\"\n", "case.toml")
