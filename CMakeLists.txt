@@ -23,6 +23,8 @@ option(FRAGKIT_DETERMINISTIC "Disable floating-point contraction" ON)
 # libFuzzer targets for the case parser and the history reader (clang only; scripts/fuzz.sh).
 # Builds the solver, case and history libraries and the fuzzers, nothing else.
 option(FRAGKIT_FUZZ "Build the libFuzzer targets in tests/fuzz" OFF)
+# `import fragkit` (python/, docs/python.md): a pybind11 module over the same libraries.
+option(FRAGKIT_WITH_PYTHON "Build the Python module (needs FRAGKIT_WITH_RENDER)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -48,6 +50,12 @@ if(FRAGKIT_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
 endif()
+if(FRAGKIT_WITH_PYTHON AND FRAGKIT_WITH_RENDER)
+  # The module is a shared object linking the static libraries, so they are position
+  # independent; without semantic interposition g++ still inlines and calls them directly.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(fragkit_options INTERFACE -fno-semantic-interposition)
+endif()
 if(FRAGKIT_SANITIZE)
   target_compile_options(fragkit_options INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -59,6 +67,9 @@ add_subdirectory(analysis)
 if(FRAGKIT_WITH_RENDER)
   add_subdirectory(render)
   add_subdirectory(apps)
+  if(FRAGKIT_WITH_PYTHON)
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(FRAGKIT_BUILD_TESTS)

@@ -43,6 +43,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 #include "render/egl_context.h"
@@ -134,19 +135,29 @@ std::array<int, 3> ball_colour(const FragmentReport& f, int ball) {
 
 }  // namespace
 
-void write_png(const Image& image, const std::string& path) {
+std::vector<std::uint8_t> encode_png(const Image& image) {
     vtkNew<vtkImageData> img;
     img->SetDimensions(image.width, image.height, 1);
     img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
     auto* dst = static_cast<unsigned char*>(img->GetScalarPointer());
-    for (int y = 0; y < image.height; ++y)
+    for (int y = 0; y < image.height; ++y)  // VTK's rows run bottom to top
         std::memcpy(dst + 3 * static_cast<std::size_t>(image.height - 1 - y) * image.width,
                     &image.rgb[3 * static_cast<std::size_t>(y) * image.width], 3 * image.width);
     vtkNew<vtkPNGWriter> w;
-    w->SetFileName(path.c_str());
+    w->WriteToMemoryOn();
     w->SetInputData(img);
     w->Write();
-    if (w->GetErrorCode() != 0) throw std::runtime_error(path + ": cannot write the PNG");
+    vtkUnsignedCharArray* out = w->GetResult();
+    if (w->GetErrorCode() != 0 || !out) throw std::runtime_error("cannot encode the PNG");
+    const auto* p = out->GetPointer(0);
+    return std::vector<std::uint8_t>(p, p + out->GetNumberOfTuples() * out->GetNumberOfComponents());
+}
+
+void write_png(const Image& image, const std::string& path) {
+    const std::vector<std::uint8_t> png = encode_png(image);
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    if (!f) throw std::runtime_error(path + ": cannot write the PNG");
 }
 
 Image render_crack(const History& h, const Instant& at, const FragmentReport& frags,

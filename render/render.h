@@ -21,6 +21,8 @@ struct Image {
     }
 };
 void write_png(const Image& image, const std::string& path);
+/// The same PNG, in memory (the Python module's pictures).
+std::vector<std::uint8_t> encode_png(const Image& image);
 
 /// Colours shared by the pictures and their tests.
 namespace palette {

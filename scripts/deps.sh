@@ -4,7 +4,9 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libcgal-dev libhdf5-dev hdf5-tools
           libgtest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
-          libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-h5py)
+          libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-h5py
+          python3-dev python3-numpy pybind11-dev python3-pytest
+          python3-matplotlib jupyter-nbconvert python3-ipykernel)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

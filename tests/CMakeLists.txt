@@ -40,3 +40,15 @@ add_test(NAME cli.study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_test.sh $<
 add_test(NAME deps.include_direction
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deps/check_includes.py ${PROJECT_SOURCE_DIR})
 endif()
+if(TARGET _fragkit)
+  # Debian's pytest over the module in the build tree, against the fragkit command's --json.
+  add_test(NAME python.module
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FRAGKIT=$<TARGET_FILE:fragkit>")
+  # The worked example of docs/python.md, executed as a user would open it.
+  add_test(NAME python.notebook
+           COMMAND jupyter-nbconvert --to notebook --execute --ExecutePreprocessor.timeout=300
+                   --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook ${PROJECT_SOURCE_DIR}/examples/python.ipynb)
+  set_tests_properties(python.notebook PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

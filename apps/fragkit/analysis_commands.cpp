@@ -11,13 +11,12 @@
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
 #include "commands.h"
+#include "reports.h"
 
 namespace fragkit::cli {
 namespace {
 
 using nlohmann::json;
-
-json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 struct Args {
     std::string history, at = "judge";
@@ -39,34 +38,6 @@ bool load(const char* cmd, const Args& a, History& h, Instant& at) {
     }
 }
 
-json fragments_json(const FragmentReport& r) {
-    json frags = json::array();
-    for (const Fragment& f : r.fragments)
-        frags.push_back({{"id", f.id},
-                         {"balls", f.balls},
-                         {"mass_kg", f.mass},
-                         {"mass_fraction", f.mass_fraction},
-                         {"centroid_m", vec(f.centroid)},
-                         {"equivalent_diameter_m", f.equivalent_diameter},
-                         {"hull_volume_m3", f.hull_volume},
-                         {"hull_area_m2", f.hull_area},
-                         {"principal_extents_m", vec(f.extents)}});
-    json passing = json::array();
-    for (const auto& [d, frac] : r.passing) passing.push_back({d, frac});
-    return {{"instant", r.instant},
-            {"time_s", r.time},
-            {"fragments_total", r.fragments.size()},
-            {"main_fraction", r.main_fraction},
-            {"main_fragments", r.main_fragments},
-            {"count_at_1pct", r.count_1pct},
-            {"count_at_5pct", r.count_5pct},
-            {"count_at_10pct", r.count_10pct},
-            {"largest_mass_fraction", r.largest_fraction},
-            {"single_ball_debris", r.single_ball_debris},
-            {"size_distribution_passing", passing},
-            {"fragments", frags}};
-}
-
 void fragments_command(const Args& a) {
     History h;
     Instant at;
@@ -75,7 +46,7 @@ void fragments_command(const Args& a) {
     p.main_fraction = a.min_fraction;
     const FragmentReport r = fragments(h, at, p);
     if (a.json) {
-        std::printf("%s\n", fragments_json(r).dump(2).c_str());
+        std::printf("%s\n", reports::fragments_json(r).dump(2).c_str());
     } else if (a.csv) {
         std::printf("id,balls,mass_kg,mass_fraction,cx_m,cy_m,cz_m,equivalent_diameter_m,"
                     "hull_volume_m3,hull_area_m2,extent1_m,extent2_m,extent3_m\n");
@@ -99,65 +70,6 @@ void fragments_command(const Args& a) {
                         1e3 * f.equivalent_diameter, 1e6 * f.hull_volume);
         }
     }
-}
-
-json trace_json(const Trace& t) {
-    json path = json::array();
-    for (const TracePoint& p : t.path) path.push_back({p.x, p.y});
-    auto contact = [](int c) { return c < 0 ? json() : json(c); };
-    return {{"kind", t.kind},
-            {"from_contact", t.from},
-            {"to_contact", t.to < 0 ? json() : json(t.to)},
-            {"coverage", t.coverage},
-            {"slices", t.slices},
-            {"cracked_slices", t.cracked},
-            {"start_m", {t.start.x, t.start.y}},
-            {"end_m", {t.end.x, t.end.y}},
-            {"length_m", t.length},
-            {"mean_offset_m", t.mean_offset},
-            {"max_offset_m", t.max_offset},
-            {"starts_at_contact", contact(t.starts_at)},
-            {"ends_at_contact", contact(t.ends_at)},
-            {"broken_share", t.broken_share},
-            {"opening", t.opening},
-            {"longest_gap_m", t.gap},
-            {"path_m", path}};
-}
-
-json crack_json(const CrackReport& c) {
-    json candidates = json::array(), traces = json::array();
-    for (const Trace& t : c.candidates) {
-        json j = trace_json(t);
-        j.erase("path_m");
-        candidates.push_back(j);
-    }
-    for (const Trace& t : c.traces) traces.push_back(trace_json(t));
-    return {{"label", c.label},
-            {"secondary", c.secondary},
-            {"margin", c.margin},
-            {"rule", c.rule},
-            {"bridged", c.bridged},
-            {"bridge", c.bridged ? json(c.bridge) : json()},
-            {"instant", c.instant},
-            {"grain_centre_m", {c.centre_x, c.centre_y}},
-            {"grain_radius_m", c.radius},
-            {"contact_angles_deg", c.contact_angles_deg},
-            {"traces", traces},
-            {"used_traces", c.used},
-            {"candidates", candidates},
-            {"ring_share", c.ring_share},
-            {"contact_share", c.contact_share},
-            {"broken_share_of_bonds", c.broken_share_of_bonds},
-            {"dark_share", c.dark_share},
-            {"rim_dark_share", c.rim_dark_share},
-            {"broken_bonds", c.broken},
-            {"broken_tensile", c.broken_tensile},
-            {"broken_shear", c.broken_shear},
-            {"broken_unspecified", c.broken_unspecified},
-            {"orientation_histogram_15deg", c.orientation_histogram},
-            {"main_fragments", c.main_fragments},
-            {"main_fragment_fractions", c.main_fractions},
-            {"largest_mass_fraction", c.largest_fraction}};
 }
 
 // The classifier's input: from a history at --at, or as saved by --save-data (one instant).
@@ -201,7 +113,7 @@ void classify_command(const Args& a) {
         }
     }
     if (a.json) {
-        std::printf("%s\n", crack_json(c).dump(2).c_str());
+        std::printf("%s\n", reports::crack_json(c).dump(2).c_str());
         return;
     }
     std::printf("%s at %s: %s (margin %+.2f): %s\n", data.case_name.c_str(), data.instant.c_str(),
@@ -232,50 +144,6 @@ void classify_command(const Args& a) {
                 c.contact_share, c.dark_share, c.main_fragments, 100 * c.largest_fraction);
 }
 
-json criteria_json(const CriteriaReport& r) {
-    json walls = json::array(), rows = json::array();
-    for (const WallAtPeak& w : r.walls)
-        walls.push_back({{"name", w.name},
-                         {"kind", w.kind},
-                         {"angle_deg", w.angle_deg},
-                         {"force_N", vec(w.force)},
-                         {"normal_force_N", w.normal_force},
-                         {"contact_half_angle_deg", w.half_angle * 180 / kPi},
-                         {"contacts", w.contacts}});
-    for (const CriterionRow& c : r.rows)
-        rows.push_back({{"criterion", c.criterion},
-                        {"status", c.status},
-                        {"value", c.value},
-                        {"unit", c.value_unit},
-                        {"predicted_load_N", c.predicted_load ? json(*c.predicted_load) : json(nullptr)},
-                        {"predicted_mode", c.predicted_mode},
-                        {"verdict", c.verdict},
-                        {"basis", c.basis},
-                        {"note", c.note}});
-    const TsounguiResult& t = r.tsoungui;
-    return {{"peak_load_N", r.peak_load},
-            {"peak_step", r.peak_step},
-            {"grain_radius_m", r.radius},
-            {"grain_length_m", r.length},
-            {"coordination_number", r.coordination},
-            {"walls", walls},
-            {"s1_Pa", t.s1},
-            {"s2_Pa", t.s2},
-            {"s1_direction", vec(t.s1_direction)},
-            {"tsoungui_sigma_t_Pa", t.sigma_t},
-            {"grain_strength_Pa", r.grain_strength},
-            {"grain_strength_source", r.grain_strength_source},
-            {"grain_strength_from_this_run", r.strength_from_this_run},
-            {"outcome", {{"stop_reason", r.outcome.stop_reason},
-                         {"stop_reason_inferred", r.outcome.inferred},
-                         {"broke", r.outcome.broke},
-                         {"main_fragments_end", r.outcome.main_fragments},
-                         {"text", r.outcome.text}}},
-            {"observed_mode", r.observed_mode},
-            {"tensile_share_to_peak", r.tensile_share},
-            {"criteria", rows}};
-}
-
 void criteria_command(const Args& a) {
     History h;
     try {
@@ -285,7 +153,7 @@ void criteria_command(const Args& a) {
         p.strength_source = "given with --strength";
         const CriteriaReport r = evaluate_criteria(h, p);
         if (a.json) {
-            std::printf("%s\n", criteria_json(r).dump(2).c_str());
+            std::printf("%s\n", reports::criteria_json(r).dump(2).c_str());
             return;
         }
         std::printf("%s: peak %.4g kN at step %ld; C = %d; observed %s (%.0f%% tensile)\n",

@@ -17,9 +17,6 @@ void add_render(CLI::App& app);
 void add_study(CLI::App& app);
 void add_import(CLI::App& app);
 
-/// The JSON summary of a run (fragkit run --json, summary.json).
-nlohmann::json summary_json(const RunSummary& s, const std::string& history);
-
 /// Exit codes: 0 ok, 1 failure while working, 2 bad input (nothing was done),
 /// 130 / 143 interrupted by SIGINT / SIGTERM.
 int exit_code();

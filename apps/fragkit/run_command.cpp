@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "reports.h"
 #include "solver/run/calibrate.h"
 #include "solver/bonds.h"
 #include "solver/checkpoint.h"
@@ -29,53 +30,7 @@ extern "C" void on_signal(int sig) {
     g_stop = true;
 }
 
-nlohmann::json packing_json(const PackingReport& r) {
-    return {{"balls", r.balls},
-            {"porosity", r.porosity},
-            {"contact_coordination", r.contact_coordination},
-            {"mean_overlap_m", r.mean_overlap},
-            {"radius_scale", r.radius_scale},
-            {"cycles", r.cycles},
-            {"seconds", r.seconds}};
-}
-
 }  // namespace
-
-nlohmann::json summary_json(const RunSummary& s, const std::string& history) {
-    nlohmann::json walls = nlohmann::json::array();
-    for (const WallSummary& w : s.walls)
-        walls.push_back({{"name", w.name},
-                         {"kind", w.kind},
-                         {"angle_deg", w.angle_deg},
-                         {"peak_force_N", w.peak_force},
-                         {"force_at_peak_N", w.force_at_peak}});
-    nlohmann::json j = {{"case", s.case_name},
-                        {"history", history},
-                        {"peak_load_N", s.peak_load},
-                        {"travel_at_peak_m", s.travel_at_peak},
-                        {"broken_bonds_tensile", s.broken_tensile},
-                        {"broken_bonds_shear", s.broken_shear},
-                        {"balls", s.balls},
-                        {"bonds", s.bonds},
-                        {"steps", s.steps},
-                        {"dt_s", s.dt},
-                        {"neighbour_rebuilds", s.neighbour_rebuilds},
-                        {"wall_seconds", s.wall_seconds},
-                        {"stop_reason", s.stop_reason},
-                        {"sum_order", s.sum_order},
-                        {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},
-                        {"max_unbalanced_ratio_loading", s.max_unbalanced_loading},
-                        {"drift_at_peak_m", s.drift_at_peak},
-                        {"max_drift_before_drop_m", s.max_drift},
-                        {"final_drift_m", s.final_drift},
-                        {"separated", s.separated},
-                        {"travel_at_separation_m", s.separated ? nlohmann::json(s.travel_at_separation) : nlohmann::json()},
-                        {"walls", walls},
-                        {"packing", packing_json(s.packing)}};
-    if (!s.error.empty()) j["error"] = s.error;
-    if (!s.message.empty()) j["message"] = s.message;
-    return j;
-}
 
 namespace {
 
@@ -228,7 +183,7 @@ void run_command(RunArgs a) {
         return;
     }
     display.finish();
-    const nlohmann::json j = summary_json(s, history);
+    const nlohmann::json j = reports::summary_json(s, history);
     std::ofstream(fs::path(a.out_dir) / "summary.json") << j.dump(2) << "\n";
     if (a.json) std::printf("%s\n", j.dump(2).c_str());
     else print_summary(s, history);
@@ -340,7 +295,7 @@ void pack_command(const PackArgs& a) {
                       static_cast<unsigned long long>(c.packing.seed), r.balls, r.porosity,
                       r.contact_coordination, r.mean_overlap, r.radius_scale);
         write_ball_list(a.out, list, header, parse_axis(a.export_axis));
-        nlohmann::json j = packing_json(r);
+        nlohmann::json j = reports::packing_json(r);
         j["file"] = a.out;
         if (a.json) std::printf("%s\n", j.dump(2).c_str());
         else std::printf("%s\nwrote %s\n", header, a.out.c_str());

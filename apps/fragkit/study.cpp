@@ -21,6 +21,7 @@
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
 #include "commands.h"
+#include "reports.h"
 #include "render/render.h"
 #include "solver/run/run.h"
 
@@ -289,7 +290,7 @@ void run_jobs(Study& st) {
         opt.threads = threads_now;
         try {
             const RunSummary s = run_case(j.spec, opt);
-            std::ofstream(j.dir / "summary.json") << summary_json(s, opt.history_path).dump(2) << "\n";
+            std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";
             std::lock_guard<std::mutex> lock(st.io);
             std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n",
                          ++done, total, j.spec.name.c_str(), s.peak_load / 1e3,

@@ -401,6 +401,23 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
     return c;
 }
 
+std::string resolved_case_text(const std::string& path) {
+    std::string texts;
+    toml::table root = resolve_base(read_text(path), path, 0, texts);
+    if (!root.contains("name")) root.insert("name", std::filesystem::path(path).stem().string());
+    if (toml::table* g = root["grain"].as_table())
+        if (toml::node* p = g->get("packing"); p && p->is_string()) {
+            namespace fs = std::filesystem;
+            const fs::path file(*p->value<std::string>());
+            const std::string owner = p->source().path ? *p->source().path : path;  // the file that set it
+            if (file.is_relative())
+                g->insert_or_assign("packing", fs::absolute(fs::path(owner).parent_path() / file).lexically_normal().string());
+        }
+    std::ostringstream s;
+    s << root << "\n";
+    return s.str();
+}
+
 CaseSpec read_case(const std::string& path) { return parse_case(read_text(path), path); }
 
 }  // namespace fragkit

@@ -89,6 +89,11 @@ CaseSpec read_case(const std::string& path);
 /// Parse and check case text; `path` is used in messages and to resolve relative file keys.
 CaseSpec parse_case(const std::string& text, const std::string& path);
 
+/// A case file as one self-contained TOML text: its `base` chain applied, its name written
+/// out, a relative `grain.packing` made absolute. It parses (parse_case) to the same case
+/// from anywhere: the Python module edits cases through it.
+std::string resolved_case_text(const std::string& path);
+
 std::string to_string(ContactKind k);
 
 }  // namespace fragkit

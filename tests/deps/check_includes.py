@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Fail on an #include that runs against fragkit's data flow:
-case -> solver -> history -> analysis -> render -> apps (ARCHITECTURE.md, "Data flow").
+case -> solver -> history -> analysis -> render -> apps and python (ARCHITECTURE.md, "Data flow").
 
 Each source file belongs to a module by its folder; each module may include its own files and
 those of the modules listed for it. The vocabulary (solver/types.h, material.h, events.h,
@@ -24,6 +24,7 @@ ALLOWED = {
     "analysis": {"history"},
     "render": {"history", "analysis"},
     "apps": {"solver", "case", "history", "run", "interop", "analysis", "render"},
+    "python": {"solver", "case", "history", "run", "interop", "analysis", "render", "apps"},
 }
 
 
@@ -37,7 +38,7 @@ def module_of(path):
     top = path.split("/", 1)[0]
     if top == "solver":
         return "solver"
-    if top in ("analysis", "render", "apps"):
+    if top in ("analysis", "render", "apps", "python"):
         return top
     return None
 
@@ -56,7 +57,7 @@ def main():
     root = sys.argv[1]
     include = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
     bad, checked = [], 0
-    for top in ("solver", "analysis", "render", "apps"):
+    for top in ("solver", "analysis", "render", "apps", "python"):
         for d, _, files in os.walk(os.path.join(root, top)):
             for f in files:
                 if not f.endswith((".h", ".cpp")):
