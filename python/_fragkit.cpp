@@ -20,6 +20,7 @@
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
 #include "apps/fragkit/reports.h"
+#include "apps/fragkit/study.h"
 #include "render/render.h"
 #include "solver/run/run.h"
 
@@ -390,5 +391,15 @@ PYBIND11_MODULE(_fragkit, m) {
     });
     m.def("case_with_value", &with_value);
     m.def("case_table", [](const std::string& text) { return to_python(parse(text)); });
+    m.def("study", [](const std::string& dir, const std::string& out, int jobs, int seeds) {
+        study::StudyArgs a;
+        a.dir = dir, a.out = out, a.jobs = jobs, a.seeds = seeds;
+        nlohmann::json report;
+        {
+            py::gil_scoped_release nogil;
+            report = study::run_study(a);
+        }
+        return report.dump();
+    });
     m.def("run", &run, py::arg("text"), py::arg("path"), py::arg("out_dir"), py::arg("threads"), py::arg("progress"));
 }

@@ -20,22 +20,17 @@
 #include "analysis/crack_modes.h"
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
-#include "commands.h"
+#include "study.h"
 #include "reports.h"
 #include "render/render.h"
 #include "solver/run/run.h"
 
-namespace fragkit::cli {
+namespace fragkit::study {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct StudyArgs {
-    std::string dir, out;
-    int jobs = 0, seeds = 1;
-    bool json = false;
-};
 
 struct Job {
     CaseSpec spec;
@@ -193,41 +188,28 @@ struct Report {
 };
 
 // The study's runs: every case in the folder, once per seed. A bad case file stops it here,
-// before any work (false, with the exit code set).
-bool plan_study(const StudyArgs& a, std::vector<Job>& jobs) {
+// before any work (InputError).
+std::vector<Job> plan_study(const StudyArgs& a) {
+    std::vector<Job> jobs;
     // Read every case first: a bad one stops the study before any work.
     std::vector<std::string> files;
-    if (!fs::is_directory(a.dir)) {
-        std::fprintf(stderr, "fragkit study: %s is not a directory\n", a.dir.c_str());
-        set_exit_code(2);
-        return false;
-    }
+    if (!fs::is_directory(a.dir)) throw InputError(a.dir + " is not a directory");
     for (const auto& e : fs::directory_iterator(a.dir))
         if (e.path().extension() == ".toml") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
-    try {
-        for (const std::string& f : files) {
-            const CaseSpec c = read_case(f);
-            for (int s = 0; s < a.seeds; ++s) {
-                Job j{c, c.name, s, {}};
-                if (a.seeds > 1) {
-                    j.spec.name = c.name + "_seed" + std::to_string(c.packing.seed + s);
-                    j.spec.packing.seed = c.packing.seed + s;
-                }
-                jobs.push_back(std::move(j));
+    for (const std::string& f : files) {
+        const CaseSpec c = read_case(f);
+        for (int s = 0; s < a.seeds; ++s) {
+            Job j{c, c.name, s, {}};
+            if (a.seeds > 1) {
+                j.spec.name = c.name + "_seed" + std::to_string(c.packing.seed + s);
+                j.spec.packing.seed = c.packing.seed + s;
             }
+            jobs.push_back(std::move(j));
         }
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "fragkit study: %s\n", e.what());
-        set_exit_code(2);
-        return false;
     }
-    if (jobs.empty()) {
-        std::fprintf(stderr, "fragkit study: no .toml case files in %s\n", a.dir.c_str());
-        set_exit_code(2);
-        return false;
-    }
-    return true;
+    if (jobs.empty()) throw InputError("no .toml case files in " + a.dir);
+    return jobs;
 }
 
 // Packings: one per distinct set of packing parameters, built once (in parallel) and shared
@@ -563,11 +545,17 @@ void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
         for (const Row* r : members) {
             const std::vector<double> none, &pk = rep.peaks_of.count(r->base) ? rep.peaks_of.at(r->base) : none;
             // A run that did not end in a load drop has no strength to show.
-            std::string peak = r->broke ? cell(r->peak / 1e3, "%.2f")
-                                         : "(" + cell(r->peak / 1e3, "%.2f") + ", not a strength)";
-            if (a.seeds > 1 && !pk.empty())
-                peak = cell(mean_of(pk) / 1e3, "%.2f") + " &plusmn; " + cell(sd_of(pk) / 1e3, "%.2f") +
-                       " (" + std::to_string(pk.size()) + " of " + std::to_string(a.seeds) + " seeds broke)";
+            // Appended, not concatenated: g++ 12's -Wrestrict misfires on string temporaries.
+            std::string peak;
+            if (a.seeds > 1 && !pk.empty()) {
+                peak.append(cell(mean_of(pk) / 1e3, "%.2f")).append(" &plusmn; ").append(cell(sd_of(pk) / 1e3, "%.2f"));
+                peak.append(" (").append(std::to_string(pk.size())).append(" of ").append(std::to_string(a.seeds));
+                peak.append(" seeds broke)");
+            } else if (r->broke) {
+                peak = cell(r->peak / 1e3, "%.2f");
+            } else {
+                peak.append("(").append(cell(r->peak / 1e3, "%.2f")).append(", not a strength)");
+            }
             html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
                  << "</td><td>" << html_escape(stop_text(*r)) << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
                  << r->main_fragments << "</td><td>" << html_escape(r->mode_detail.empty() ? r->mode : r->mode_detail) << "</td><td>" << r->tensile << " / "
@@ -689,10 +677,12 @@ void write_html(const Study& st, const Report& rep) {
     html << "</body></html>\n";
 }
 
-void study_command(const StudyArgs& a) {
+}  // namespace
+
+nlohmann::json run_study(const StudyArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     Study st(a);
-    if (!plan_study(a, st.jobs)) return;
+    st.jobs = plan_study(a);
     fs::create_directories(st.out / "packings");
     fs::create_directories(st.out / "cases");
     st.cores = std::max(1u, std::thread::hardware_concurrency());
@@ -715,25 +705,7 @@ void study_command(const StudyArgs& a) {
                          {"skipped", st.skipped.load()},
                          {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     std::ofstream(st.out / "results.json") << report.dump(2) << "\n";
-    if (a.json) std::printf("%s\n", report.dump(2).c_str());
-    else std::printf("study: %d runs (%d reused, %d failed); report %s\n", st.total, st.skipped.load(),
-                     st.failed.load(), (st.out / "index.html").c_str());
-    if (st.failed) set_exit_code(1);
+    return report;
 }
 
-}  // namespace
-
-void add_study(CLI::App& app) {
-    auto a = std::make_shared<StudyArgs>();
-    CLI::App* cmd = app.add_subcommand("study", "run every case in a directory and write a report");
-    cmd->add_option("dir", a->dir, "directory of case files (cases/study)")->required();
-    cmd->add_option("-o,--out", a->out, "report directory")->required();
-    cmd->add_option("--jobs", a->jobs, "cases run at once (default: cores, or cases if fewer)")
-        ->check(CLI::Range(1, 4096));
-    cmd->add_option("--seeds", a->seeds, "independent packings per case (Weibull statistics)")
-        ->check(CLI::Range(1, 1000))->capture_default_str();
-    cmd->add_flag("--json", a->json, "print the results as JSON");
-    cmd->callback([a] { study_command(*a); });
-}
-
-}  // namespace fragkit::cli
+}  // namespace fragkit::study

@@ -28,7 +28,7 @@ import numpy as _np
 
 Error = _fragkit.Error  # a ValueError: a bad file, a bad case value, an unknown instant
 
-__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render"]
+__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render", "study"]
 
 
 class Report:
@@ -178,6 +178,15 @@ def run(case, out_dir, threads=None, progress=None):
         case = Case.load(case)
     summary = _fragkit.run(case.text, case.path, _os.fspath(out_dir), int(threads or 0), progress)
     return Report(_json.loads(summary))
+
+
+def study(cases_dir, out_dir, jobs=None, seeds=1):
+    """fragkit study: every case in CASES_DIR (once per packing seed) into OUT_DIR, finished
+    cases skipped on a rerun; returns results.json's report (cases, findings, weibull, ...).
+    The GIL is released while it runs."""
+    if seeds < 1 or (jobs is not None and jobs < 1):
+        raise Error("study: jobs and seeds must be at least 1")
+    return Report(_json.loads(_fragkit.study(_os.fspath(cases_dir), _os.fspath(out_dir), int(jobs or 0), int(seeds))))
 
 
 def _instant(at):

@@ -142,6 +142,20 @@ def test_bad_files_raise_the_command_lines_message(tmp_path):
         fragkit.Case.load(str(tmp_path / "bad.toml"))
 
 
+def test_a_study_from_python_is_the_command_lines(tmp_path):
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    (cases / "diametral_plate.toml").write_text(SMALL.replace('name = "small"', 'name = "diametral_plate"'))
+    (cases / "diametral_linear.toml").write_text(
+        SMALL.replace('name = "small"', 'name = "diametral_linear"').replace('kind = "plate"', 'kind = "linear"'))
+    report = fragkit.study(cases, tmp_path / "py", jobs=2)
+    assert report.runs == 2 and report.failed == 0 and len(report.cases) == 2
+    cli("study", str(cases), "-o", str(tmp_path / "cli"), "--jobs", "2")
+    assert (tmp_path / "py" / "results.csv").read_text() == (tmp_path / "cli" / "results.csv").read_text()
+    with pytest.raises(fragkit.Error, match="not a directory"):
+        fragkit.study(tmp_path / "nowhere", tmp_path / "x")
+
+
 def slow_case(tmp_path):
     """The small grain loaded slowly: a run of several seconds."""
     (tmp_path / "slow.toml").write_text(SMALL.replace("speed = 0.01", "speed = 0.002"))
