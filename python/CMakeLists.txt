@@ -9,6 +9,12 @@ target_link_libraries(_fragkit PRIVATE fragkit_reports fragkit::run fragkit::ana
 set(FRAGKIT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/fragkit)
 set_target_properties(_fragkit PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FRAGKIT_PYTHON_DIR})
 configure_file(fragkit/__init__.py ${FRAGKIT_PYTHON_DIR}/__init__.py COPYONLY)
-# Debian's python3 reads /usr/lib/python3/dist-packages.
-install(TARGETS _fragkit LIBRARY DESTINATION lib/python3/dist-packages/fragkit)
-install(FILES fragkit/__init__.py DESTINATION lib/python3/dist-packages/fragkit)
+# Where Debian's python3 looks: /usr/lib/python3/dist-packages under the prefix /usr, and
+# lib/python3.X/dist-packages under /usr/local (the default) and other prefixes.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(FRAGKIT_PYTHON_INSTALL lib/python3/dist-packages/fragkit)
+else()
+  set(FRAGKIT_PYTHON_INSTALL lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages/fragkit)
+endif()
+install(TARGETS _fragkit LIBRARY DESTINATION ${FRAGKIT_PYTHON_INSTALL})
+install(FILES fragkit/__init__.py DESTINATION ${FRAGKIT_PYTHON_INSTALL})
