@@ -368,6 +368,18 @@ PYBIND11_MODULE(_fragkit, m) {
             return a;
         });
 
+    m.def("plot", [](const std::vector<PyHistory>& hs, int width, int height, const std::string& title) {
+        std::vector<Curve> curves;
+        for (const PyHistory& p : hs) curves.push_back(load_curve(*p.h));
+        ChartOptions o;
+        o.width = width, o.height = height;
+        if (!title.empty()) o.title = title;
+        const Image img = render_chart(curves, o);
+        py::array_t<std::uint8_t> a({img.height, img.width, 3});
+        std::memcpy(a.mutable_data(), img.rgb.data(), img.rgb.size());
+        return a;
+    });
+    m.def("export_paraview", [](const PyHistory& p, const std::string& dir) { return export_paraview(*p.h, dir); });
     m.def("encode_png", [](py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> rgb) {
         if (rgb.ndim() != 3 || rgb.shape(2) != 3) throw py::value_error("expected an (height, width, 3) array");
         Image img;

@@ -28,7 +28,7 @@ import numpy as _np
 
 Error = _fragkit.Error  # a ValueError: a bad file, a bad case value, an unknown instant
 
-__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render", "study"]
+__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render", "plot", "export", "study"]
 
 
 class Report:
@@ -166,6 +166,20 @@ def render(history, at="judge", view="axial", color="fragment", size=(1200, 1200
     width, height = size
     rgb = h._h.render(_instant(at), view, color, int(width), int(height), bool(traces), bool(map))
     return rgb.view(Picture)
+
+
+def plot(histories, size=(1200, 800), title=""):
+    """Load against travel of one or more runs, peaks marked (fragkit plot); a Picture."""
+    hs = [h if isinstance(h, History) else History(h) for h in (histories if isinstance(histories, (list, tuple)) else [histories])]
+    width, height = size
+    return _fragkit.plot([h._h for h in hs], int(width), int(height), title).view(Picture)
+
+
+def export(history, out_dir):
+    """ParaView files of every snapshot (fragkit export); returns the files written."""
+    h = history if isinstance(history, History) else History(history)
+    _os.makedirs(out_dir, exist_ok=True)
+    return _fragkit.export_paraview(h._h, _os.fspath(out_dir))
 
 
 def run(case, out_dir, threads=None, progress=None):

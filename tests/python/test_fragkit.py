@@ -107,6 +107,18 @@ def test_pictures_are_the_command_lines(small):
     assert red(fragkit.render(h, at="end", size=(320, 320))) > red(fragkit.render(h, at="start", size=(320, 320))) + 50
 
 
+def test_the_chart_and_the_paraview_files_are_the_command_lines(small, tmp_path):
+    d, _, _, h = small
+    run = str(d / "out" / "run.h5")
+    cli("plot", run, "--size", "400x300", "-o", str(tmp_path / "fd.png"))
+    assert fragkit.plot([h], size=(400, 300)).png == (tmp_path / "fd.png").read_bytes()
+    cli("export", run, "-o", str(tmp_path / "cli_vtp"))
+    files = fragkit.export(h, tmp_path / "py_vtp")
+    assert sorted(os.path.basename(f) for f in files) == sorted(os.listdir(tmp_path / "cli_vtp"))
+    for f in files:
+        assert open(f, "rb").read() == (tmp_path / "cli_vtp" / os.path.basename(f)).read_bytes(), f
+
+
 def test_a_case_is_edited_with_the_case_files_checks(small, tmp_path):
     _, case, _, _ = small
     assert case.name == "small" and case["walls.0.kind"] == "plate" and case["grain.ball_diameter"] == 0.003
