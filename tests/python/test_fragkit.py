@@ -168,9 +168,9 @@ def test_a_study_from_python_is_the_command_lines(tmp_path):
         fragkit.study(tmp_path / "nowhere", tmp_path / "x")
 
 
-def slow_case(tmp_path):
-    """The small grain loaded slowly: a run of several seconds."""
-    (tmp_path / "slow.toml").write_text(SMALL.replace("speed = 0.01", "speed = 0.002"))
+def slow_case(tmp_path, speed=0.002):
+    """The small grain loaded slowly: a run of seconds."""
+    (tmp_path / "slow.toml").write_text(SMALL.replace("speed = 0.01", f"speed = {speed}"))
     return fragkit.Case.load(str(tmp_path / "slow.toml"))
 
 
@@ -198,9 +198,19 @@ def test_the_gil_is_released_while_it_runs(tmp_path):
 
 
 def test_ctrl_c_stops_the_run_and_raises_keyboard_interrupt(tmp_path):
-    case = slow_case(tmp_path)
-    threading.Timer(1.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    # A real SIGINT to this process, sent from the first progress report (about a second in,
+    # long before this run, loaded 20 times slower than the others, could end by itself).
+    case = slow_case(tmp_path, speed=0.0005)
+    sent = []
+
+    def progress(p):
+        if not sent:
+            sent.append(p["step"])
+            os.kill(os.getpid(), signal.SIGINT)
+
     with pytest.raises(KeyboardInterrupt):
-        fragkit.run(case, tmp_path / "out", threads=1)
+        fragkit.run(case, tmp_path / "out", threads=1, progress=progress)
+    assert sent
     h = fragkit.History(tmp_path / "out" / "run.h5")  # flushed and closed
     assert h.stop_reason == "interrupted" and h.snapshots[-1]["label"] == "end"
+    assert h.series["time"][-1] < 0.5 * 0.0015 / 0.0005  # stopped long before its travel cap
