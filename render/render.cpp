@@ -160,15 +160,13 @@ void write_png(const Image& image, const std::string& path) {
     if (!f) throw std::runtime_error(path + ": cannot write the PNG");
 }
 
-Image render_crack(const History& h, const Instant& at, const FragmentReport& frags,
-                   const CrackImageOptions& o) {
+namespace {
+
+// The balls, coloured by fragment (main ones distinct, debris grey) or by damage.
+vtkSmartPointer<vtkActor> ball_actor(const History& h, const Instant& at, const FragmentReport& frags,
+                                     const CrackImageOptions& o) {
     const Eigen::Matrix3Xd& x = at.positions->x;
     const int n = h.balls();
-    // Grain centre and radius from the specimen, for the camera and the scale.
-    const GrainExtent grain = grain_extent(h);
-    const Vec3 c = grain.centre;
-    const double R = grain.radius, length = 2 * (grain.z_hi - c.z());
-
     const std::vector<double> damage = ball_damage(h, at.intact);
     vtkNew<vtkPoints> ball_pts;
     vtkNew<vtkDoubleArray> ball_scale;
@@ -206,13 +204,22 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     ball_mapper->SelectColorArray("colors");
     ball_mapper->SetColorModeToDirectScalars();
     ball_mapper->ScalarVisibilityOn();
-    vtkNew<vtkActor> ball_actor;
-    ball_actor->SetMapper(ball_mapper);
-    ball_actor->GetProperty()->SetAmbient(0.55);
-    ball_actor->GetProperty()->SetDiffuse(0.45);
-    ball_actor->GetProperty()->SetSpecular(0.0);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(ball_mapper);
+    actor->GetProperty()->SetAmbient(0.55);
+    actor->GetProperty()->SetDiffuse(0.45);
+    actor->GetProperty()->SetSpecular(0.0);
+    return actor;
 
-    // Broken bonds: a disc across each contact (its plane is the crack surface), by mode.
+}
+
+struct BreakCounts {
+    int tensile = 0, shear = 0, unspecified = 0;
+};
+
+// Broken bonds: a disc across each contact (its plane is the crack surface), by mode.
+vtkSmartPointer<vtkActor> crack_actor(const History& h, const Instant& at, BreakCounts& count) {
+    const Eigen::Matrix3Xd& x = at.positions->x;
     std::vector<BondState> mode(h.bonds(), BondState::Intact);
     for (const BondBreakEvent& e : h.events) mode[e.bond] = e.mode;
     vtkNew<vtkPoints> crack_pts;
@@ -223,7 +230,6 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     vtkNew<vtkUnsignedCharArray> crack_rgb;
     crack_rgb->SetName("colors");
     crack_rgb->SetNumberOfComponents(3);
-    int tensile = 0, shear = 0, unspecified = 0;
     for (int b = 0; b < h.bonds(); ++b) {
         if (at.intact[b]) continue;
         const int i = h.bond_i[b], j = h.bond_j[b];
@@ -236,7 +242,7 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
         crack_normal->InsertNextTuple3(d.x(), d.y(), d.z());
         crack_scale->InsertNextValue(1.2 * std::min(h.radius[i], h.radius[j]));
         const BondState m = mode[b];
-        (m == BondState::BrokenShear ? shear : m == BondState::BrokenUnspecified ? unspecified : tensile)++;
+        (m == BondState::BrokenShear ? count.shear : m == BondState::BrokenUnspecified ? count.unspecified : count.tensile)++;
         const auto& col = m == BondState::BrokenShear         ? palette::kShear
                           : m == BondState::BrokenUnspecified ? palette::kUnspecified
                                                               : palette::kTensile;
@@ -269,18 +275,21 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     crack_mapper->SelectColorArray("colors");
     crack_mapper->SetColorModeToDirectScalars();
     crack_mapper->ScalarVisibilityOn();
-    vtkNew<vtkActor> crack_actor;
-    crack_actor->SetMapper(crack_mapper);
-    crack_actor->GetProperty()->SetAmbient(1.0);  // flat: the mode colours stay exact
-    crack_actor->GetProperty()->SetDiffuse(0.0);
-    crack_actor->GetProperty()->SetSpecular(0.0);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(crack_mapper);
+    actor->GetProperty()->SetAmbient(1.0);  // flat: the mode colours stay exact
+    actor->GetProperty()->SetDiffuse(0.0);
+    actor->GetProperty()->SetSpecular(0.0);
+    return actor;
 
-    vtkNew<vtkRenderer> base, top;
-    base->SetBackground(1, 1, 1);
-    base->SetLayer(0);
-    top->SetLayer(1);
-    base->AddActor(ball_actor);
-    top->AddActor(crack_actor);  // on its own layer: cracks inside the grain stay visible
+}
+
+// The loading walls where they stood at the instant: plates as slabs, cylinders and knives as
+// cylinders, translucent in the oblique view (seen from the side a wall would hide the grain).
+void add_walls(vtkRenderer* base, const History& h, const Instant& at, const GrainExtent& grain,
+               const CrackImageOptions& o) {
+    const Vec3 c = grain.centre;
+    const double R = grain.radius, length = 2 * (grain.z_hi - c.z());
     for (std::size_t w = 0; w < h.walls.size(); ++w) {
         const WallRecord& wr = h.walls[w];
         const Vec3 pt = at.positions->wall_points.cols() > static_cast<long>(w)
@@ -316,6 +325,13 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
         if (o.view == "oblique") a->GetProperty()->SetOpacity(0.3);
         base->AddActor(a);
     }
+}
+
+// A parallel projection along the axis (or oblique), framing the grain; returns the view's
+// half height [m].
+double place_camera(vtkRenderer* base, vtkRenderer* top, const GrainExtent& grain, const CrackImageOptions& o) {
+    const Vec3 c = grain.centre;
+    const double R = grain.radius, length = 2 * (grain.z_hi - c.z());
     vtkCamera* cam = base->GetActiveCamera();
     cam->ParallelProjectionOn();
     cam->SetFocalPoint(c.x(), c.y(), c.z());
@@ -333,7 +349,13 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
                                    c.z() - 3 * R - length, c.z() + 3 * R + length);
     top->SetActiveCamera(cam);
 
-    // Title, legend and scale bar, in pixels.
+    return scale;
+}
+
+// Title, legend and scale bar, in pixels.
+void add_annotations(vtkRenderer* top, const History& h, const Instant& at, const FragmentReport& frags,
+                     const CrackImageOptions& o, const BreakCounts& count, double scale) {
+    const int tensile = count.tensile, shear = count.shear, unspecified = count.unspecified;
     const int fs = std::max(12, std::min(o.width, o.height) / 42);
     char buf[256];
     std::string title = o.title;
@@ -372,6 +394,24 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
                              true, {0, 0, 0}));
     top->AddViewProp(text("10 mm", static_cast<int>(bx + bar / 2 - fs), static_cast<int>(by + fs / 2), fs * 4 / 5));
 
+}
+
+}  // namespace
+
+Image render_crack(const History& h, const Instant& at, const FragmentReport& frags,
+                   const CrackImageOptions& o) {
+    // Grain centre and radius from the specimen, for the camera and the scale.
+    const GrainExtent grain = grain_extent(h);
+    BreakCounts count;
+    vtkNew<vtkRenderer> base, top;
+    base->SetBackground(1, 1, 1);
+    base->SetLayer(0);
+    top->SetLayer(1);
+    base->AddActor(ball_actor(h, at, frags, o));
+    top->AddActor(crack_actor(h, at, count));  // on its own layer: cracks inside the grain stay visible
+    add_walls(base, h, at, grain, o);
+    const double scale = place_camera(base, top, grain, o);
+    add_annotations(top, h, at, frags, o, count, scale);
     base->SetUseDepthPeeling(true);  // translucent walls composite correctly
     base->SetMaximumNumberOfPeels(4);
     auto win = make_window(o.width, o.height);
