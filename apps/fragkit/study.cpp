@@ -158,6 +158,40 @@ double sd_of(const std::vector<double>& v) {
     return std::sqrt(s / (v.size() - 1));
 }
 
+// A configuration's values over its packing seeds: the mean, the sample standard deviation,
+// and the half-width of the 95% interval of the mean, t(0.975, n - 1) sd / sqrt(n) (Student's
+// t; 0 for a single value, which has no interval).
+struct Spread {
+    int n = 0;
+    double mean = 0, sd = 0, ci95 = 0;
+};
+
+double t975(int dof) {
+    static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                               2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                               2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+    return dof >= 1 && dof <= 30 ? t[dof - 1] : 1.96;
+}
+
+Spread spread_of(const std::vector<double>& v) {
+    Spread s;
+    s.n = static_cast<int>(v.size());
+    s.mean = mean_of(v);
+    s.sd = sd_of(v);
+    s.ci95 = s.n >= 2 ? t975(s.n - 1) * s.sd / std::sqrt(static_cast<double>(s.n)) : 0.0;
+    return s;
+}
+
+json spread_json(const Spread& s, double unit) {
+    return {{"n", s.n}, {"mean", s.mean / unit}, {"sd", s.sd / unit}, {"ci95_half_width", s.ci95 / unit}};
+}
+
+// Whether two configurations differ by more than their 95% intervals together (a difference
+// the seeds resolve); never with fewer than two values on either side.
+bool resolved(const Spread& a, const Spread& b) {
+    return a.n >= 2 && b.n >= 2 && std::abs(a.mean - b.mean) > a.ci95 + b.ci95;
+}
+
 std::string html_escape(const std::string& s) {
     std::string o;
     for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
@@ -183,6 +217,12 @@ struct Report {
     std::vector<const Row*> by_cn;                          ///< plate cases by coordination number
     std::map<std::string, std::string> chart_of, weibull_chart;
     std::map<std::string, std::vector<double>> peaks_of;    ///< strengths over the seeds, by case
+    /// Per case over its seeds: peak and travel of the runs that broke, main fragments and
+    /// crack modes of all (seed_statistics).
+    std::map<std::string, Spread> peak, travel, fragments;
+    std::map<std::string, std::map<std::string, int>> modes;
+    std::map<std::string, int> seeds;
+    json statistics = json::object();
     json weibull = json::object(), table = json::array();
     std::vector<std::string> findings;
 };
@@ -482,52 +522,96 @@ void write_tables(Report& rep, const fs::path& out) {
 
 }
 
-// The summary's sentences, written from the numbers: the trends the study's series show.
-void write_findings(Report& rep) {
-    auto kn = [](double n) { char b[32]; std::snprintf(b, sizeof b, "%.2f kN", n / 1e3); return std::string(b); };
-    auto mean_peak = [&](const std::string& base) { return mean_of(rep.peaks_of[base]); };
+void seed_statistics(Report& rep) {
+    std::map<std::string, std::vector<double>> travel, frags;
+    for (const Row& r : rep.rows) {
+        ++rep.seeds[r.base];
+        ++rep.modes[r.base][r.mode];
+        frags[r.base].push_back(r.main_fragments);
+        if (r.peak > 0 && r.broke) travel[r.base].push_back(r.travel);
+    }
+    for (const auto& [base, n] : rep.seeds) {
+        rep.peak[base] = spread_of(rep.peaks_of.count(base) ? rep.peaks_of.at(base) : std::vector<double>{});
+        rep.travel[base] = spread_of(travel[base]);
+        rep.fragments[base] = spread_of(frags[base]);
+        json modes = json::object();
+        for (const auto& [mode, count] : rep.modes[base]) modes[mode] = static_cast<double>(count) / n;
+        rep.statistics[base] = {{"seeds", n}, {"broke", rep.peak[base].n},
+                                {"peak_load_kN", spread_json(rep.peak[base], 1e3)},
+                                {"travel_at_peak_mm", spread_json(rep.travel[base], 1e-3)},
+                                {"main_fragments", spread_json(rep.fragments[base], 1)},
+                                {"crack_mode_shares", modes}};
+    }
+}
+
+// A series of configurations in their order, each peak with its interval, joined by "<" or
+// ">" where the seeds resolve the step and "~" where they do not.
+std::string ordered_peaks(const Report& rep, const std::vector<std::pair<std::string, std::string>>& series,
+                          bool* all_up, bool* all_down, bool* any_unresolved) {
+    std::string s;
+    *all_up = *all_down = true;
+    *any_unresolved = false;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        const Spread& p = rep.peak.at(series[k].first);
+        if (k) {
+            const Spread& q = rep.peak.at(series[k - 1].first);
+            const bool r = resolved(p, q);
+            s.append(!r ? " ~ " : p.mean > q.mean ? " < " : " > ");
+            *all_up = *all_up && r && p.mean > q.mean;
+            *all_down = *all_down && r && p.mean < q.mean;
+            *any_unresolved = *any_unresolved || !r;
+        }
+        char b[96];
+        if (p.n >= 2) std::snprintf(b, sizeof b, "%.2f +/- %.2f kN", p.mean / 1e3, p.ci95 / 1e3);
+        else std::snprintf(b, sizeof b, "%.2f kN", p.mean / 1e3);
+        s.append(series[k].second).append(" ").append(b);
+    }
+    return s;
+}
+
+// The summary's sentences, written from the numbers: the trends the study's series show, each
+// step named only where the seeds resolve it (peaks with their 95% intervals).
+void write_findings(Report& rep, int seeds) {
+    char unresolved[96];
+    std::snprintf(unresolved, sizeof unresolved, " (~: not resolved with %d seed%s)", seeds, seeds == 1 ? "" : "s");
+    bool up = false, down = false, open = false;
     {
-        std::vector<std::pair<double, std::string>> v;
+        std::vector<std::pair<std::string, std::string>> v;
         for (const char* k : {"plate", "cylinder", "linear"})
-            if (rep.peaks_of.count(std::string("diametral_") + k)) v.push_back({mean_peak(std::string("diametral_") + k), k});
+            if (rep.peaks_of.count(std::string("diametral_") + k)) v.push_back({std::string("diametral_") + k, k});
+        std::sort(v.begin(), v.end(), [&](const auto& x, const auto& y) { return rep.peak.at(x.first).mean > rep.peak.at(y.first).mean; });
         if (v.size() >= 2) {
-            std::sort(v.rbegin(), v.rend());
-            std::string s = "Under diametral loading the peak load was highest with " + v.front().second +
-                            " contacts (" + kn(v.front().first) + ") and lowest with " + v.back().second +
-                            " contacts (" + kn(v.back().first) + ")";
-            if (v.size() == 3) s += "; " + v[1].second + " contacts gave " + kn(v[1].first);
-            rep.findings.push_back(s + ".");
+            const std::string s = ordered_peaks(rep, v, &up, &down, &open);
+            rep.findings.push_back("Under diametral loading, by contact type, highest first: " + s + (open ? unresolved : "") + ".");
         }
     }
     for (const char* kind : {"plate", "linear"}) {
-        std::vector<std::pair<int, double>> v;
+        std::vector<std::pair<std::string, std::string>> v;
         for (int al : {20, 30, 45, 60}) {
             const std::string b = "three_alpha" + std::to_string(al) + "_" + kind;
-            if (rep.peaks_of.count(b)) v.push_back({al, mean_peak(b)});
+            if (rep.peaks_of.count(b)) v.push_back({b, "alpha " + std::to_string(al)});
         }
         if (v.size() >= 2) {
-            bool up = true, down = true;
-            for (std::size_t k = 1; k < v.size(); ++k) {
-                up = up && v[k].second > v[k - 1].second;
-                down = down && v[k].second < v[k - 1].second;
-            }
-            std::string s = std::string("With three ") + kind + " contacts the peak load went";
-            for (const auto& [al, p] : v) s += " " + kn(p) + " (alpha " + std::to_string(al) + ")";
-            s += up ? ": it rises steadily with alpha." : down ? ": it falls steadily with alpha." : ": not monotonic in alpha.";
-            rep.findings.push_back(s);
+            const std::string s = ordered_peaks(rep, v, &up, &down, &open);
+            rep.findings.push_back(std::string("With three ") + kind + " contacts: " + s +
+                                   (up     ? ": the peak rises steadily with alpha."
+                                    : down ? ": the peak falls steadily with alpha."
+                                           : (open ? unresolved : "") + std::string(".")));
         }
     }
     if (rep.by_cn.size() >= 2) {
-        std::string s = "With plate contacts, by coordination number:";
-        bool up = true;
-        for (std::size_t k = 0; k < rep.by_cn.size(); ++k) {
-            s += " C = " + std::to_string(coordination_of(rep.by_cn[k]->base)) + ": " + kn(mean_peak(rep.by_cn[k]->base)) + ";";
-            if (k && mean_peak(rep.by_cn[k]->base) <= mean_peak(rep.by_cn[k - 1]->base)) up = false;
+        std::vector<std::pair<std::string, std::string>> v;
+        for (const Row* r : rep.by_cn)
+            if (rep.peaks_of.count(r->base)) v.push_back({r->base, "C = " + std::to_string(coordination_of(r->base))});
+        if (v.size() >= 2) {
+            const std::string s = ordered_peaks(rep, v, &up, &down, &open);
+            rep.findings.push_back("With plate contacts, by coordination number: " + s +
+                                   (up ? ": the peak rises with the coordination number."
+                                       : (open ? unresolved : "") + std::string(".")));
         }
-        s += up ? " the peak load rises with the coordination number." : " the peak load is not monotonic in the coordination number.";
-        rep.findings.push_back(s);
     }
 }
+
 
 // A number as text, in printf's format.
 std::string cell(double v, const char* fmt) {
@@ -569,6 +653,35 @@ void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
         if (!left_out.empty())
             html << "<p>Left out of the chart and the findings: " << html_escape(left_out) << ".</p>\n";
     }
+}
+
+// Each configuration over its seeds: mean, standard deviation and 95% interval of the peak and
+// the travel at the peak (runs that broke), of the main fragments, and the crack modes' shares.
+void html_statistics(std::ostream& html, const StudyArgs& a, const Report& rep) {
+    if (a.seeds < 2) return;
+    auto spread = [](const Spread& s, double unit, const char* fmt) {
+        if (s.n == 0) return std::string("-");
+        std::string t = cell(s.mean / unit, fmt);
+        t.append(" &plusmn; ").append(cell(s.sd / unit, fmt)).append(" [").append(cell((s.mean - s.ci95) / unit, fmt));
+        t.append(", ").append(cell((s.mean + s.ci95) / unit, fmt)).append("]");
+        return t;
+    };
+    html << "<h2>Statistics over " << a.seeds << " packing seeds</h2>\n<p>Mean &plusmn; standard deviation "
+            "[95% interval of the mean, Student's t]; peaks and travels of the runs that broke. A trend in the "
+            "summary is named only where the intervals do not overlap.</p>\n<table><tr><th>case</th><th>seeds "
+            "(broke)</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack "
+            "modes</th></tr>\n";
+    for (const auto& [base, n] : rep.seeds) {
+        std::string modes;
+        for (const auto& [mode, count] : rep.modes.at(base)) {
+            if (!modes.empty()) modes.append(", ");
+            modes.append(html_escape(mode)).append(" ").append(std::to_string(count)).append("/").append(std::to_string(n));
+        }
+        html << "<tr><td>" << html_escape(base) << "</td><td>" << n << " (" << rep.peak.at(base).n << ")</td><td>"
+             << spread(rep.peak.at(base), 1e3, "%.2f") << "</td><td>" << spread(rep.travel.at(base), 1e-3, "%.3f")
+             << "</td><td>" << spread(rep.fragments.at(base), 1, "%.1f") << "</td><td>" << modes << "</td></tr>\n";
+    }
+    html << "</table>\n";
 }
 
 // The Weibull fits over the seeds, with their plots.
@@ -671,6 +784,7 @@ void write_html(const Study& st, const Report& rep) {
         html << b;
     }
     html_series(html, a, rep);
+    html_statistics(html, a, rep);
     html_weibull(html, rep);
     html_criteria(html, rep, out);
     html_cracks(html, rep);
@@ -697,10 +811,12 @@ nlohmann::json run_study(const StudyArgs& a) {
     for (const Job& j : st.jobs) rep.rows.push_back(analyse(j, st.out, rep.grain_strength));  // serially: one EGL context
     chart_series(rep, st.out);
     fit_strengths(rep, a.seeds, st.jobs.front().spec.packing.diameter, st.out);
+    seed_statistics(rep);
     write_tables(rep, st.out);
-    write_findings(rep);
+    write_findings(rep, a.seeds);
     write_html(st, rep);
     const json report = {{"cases", rep.table}, {"findings", rep.findings}, {"weibull", rep.weibull},
+                         {"statistics", rep.statistics}, {"seeds", a.seeds},
                          {"grain_strength_Pa", rep.grain_strength}, {"runs", st.total}, {"failed", st.failed.load()},
                          {"skipped", st.skipped.load()},
                          {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};

@@ -83,17 +83,37 @@ $PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']
 grep -q "diametral_plate: running it again" "$T/third.err"
 "$F" fragments "$T/report/cases/diametral_plate/run.h5" > /dev/null
 echo "ok: a damaged history is run again"
-# Several packings per case: mean and spread, and a Weibull fit of the peaks.
-mkdir "$T/one" && cp "$T/cases/diametral_plate.toml" "$T/one/"
+# Several packings per case: mean, spread and 95% interval per configuration, a Weibull fit of
+# the peaks, and findings that name a step only where the intervals resolve it.
+mkdir "$T/one" && cp "$T/cases/diametral_plate.toml" "$T/cases/diametral_linear.toml" "$T/one/"
 "$F" study "$T/one" -o "$T/seeds" --seeds 3 --json > "$T/seeds.json" 2> /dev/null
 $PY - "$T/seeds.json" "$T/seeds" <<'PY'
-import json, os, sys
+import json, math, os, statistics, sys
 j = json.load(open(sys.argv[1]))
-assert len(j["cases"]) == 3 and len({c["seed"] for c in j["cases"]}) == 3
+assert len(j["cases"]) == 6 and len({c["seed"] for c in j["cases"]}) == 3
 w = j["weibull"]["diametral_plate"]
 assert w["modulus"] > 0 and w["sigma0_Pa"] > 0, w
 assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png")) > 0
-assert "&plusmn;" in open(os.path.join(sys.argv[2], "index.html")).read()
+html = open(os.path.join(sys.argv[2], "index.html")).read()
+assert "&plusmn;" in html and "Statistics over 3 packing seeds" in html
+stats = {}
+for base in ("diametral_plate", "diametral_linear"):
+    runs = [c for c in j["cases"] if c["base"] == base]
+    peaks = [c["peak_load_N"] / 1e3 for c in runs if c["broke"]]
+    s = j["statistics"][base]
+    assert s["seeds"] == 3 and s["broke"] == len(peaks) == s["peak_load_kN"]["n"], s
+    m, sd = statistics.mean(peaks), statistics.stdev(peaks)
+    half = 4.303 * sd / math.sqrt(3)  # t(0.975, 2)
+    assert abs(s["peak_load_kN"]["mean"] - m) < 1e-12 and abs(s["peak_load_kN"]["sd"] - sd) < 1e-12
+    assert abs(s["peak_load_kN"]["ci95_half_width"] - half) < 1e-9, (s, half)
+    assert abs(sum(s["crack_mode_shares"].values()) - 1) < 1e-12
+    stats[base] = (m, half)
+(mp, hp), (ml, hl) = stats["diametral_plate"], stats["diametral_linear"]
+finding = [f for f in j["findings"] if f.startswith("Under diametral loading")][0]
+if abs(mp - ml) > hp + hl:
+    assert " > " in finding and "not resolved" not in finding, finding
+else:
+    assert " ~ " in finding and "not resolved with 3 seeds" in finding, finding
 PY
-echo "ok: three seeds give a Weibull fit"
+echo "ok: three seeds give intervals, a Weibull fit and findings that respect them"
 echo "study: 4 passed, 0 failed"
