@@ -7,11 +7,13 @@
     results_table.py criteria REPORT/results.csv [--into FILE --marker NAME]
     results_table.py modes TEST_OUTPUT [--into FILE --marker NAME]   (scripts/modes-table.sh)
     results_table.py perf bench/results/figures.csv [--into FILE --marker NAME]
+    results_table.py seeds REPORT/results.json [--into FILE --marker NAME]   (a study with --seeds K)
 
 With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
 """
 import argparse
+import json
 import csv
 import os
 import re
@@ -154,9 +156,33 @@ def perf_table(figures):
     return "\n".join(out)
 
 
+def seeds_table(results):
+    """Each configuration over its packing seeds (results.json 'statistics'), then the findings."""
+    j = json.load(open(results))
+    stats = j["statistics"]
+
+    def spread(v, fmt):
+        if v["n"] == 0:
+            return "-"
+        lo, hi = v["mean"] - v["ci95_half_width"], v["mean"] + v["ci95_half_width"]
+        return f"{v['mean']:{fmt}} ± {v['sd']:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+
+    out = [f"| case | seeds (broke) | peak (kN) | travel at peak (mm) | main fragments | crack modes |",
+           "|---|---|---|---|---|---|"]
+    for n in ordered(stats):
+        s = stats[n]
+        modes = ", ".join(f"{m} {round(share * s['seeds'])}/{s['seeds']}"
+                          for m, share in sorted(s["crack_mode_shares"].items(), key=lambda kv: -kv[1]))
+        out.append(f"| {n} | {s['seeds']} ({s['broke']}) | {spread(s['peak_load_kN'], '.2f')} | "
+                   f"{spread(s['travel_at_peak_mm'], '.3f')} | {spread(s['main_fragments'], '.1f')} | {modes} |")
+    out.append("")
+    out += [f"- {f}" for f in j["findings"]]
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf"])
+    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf", "seeds"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
     ap.add_argument("--into")
@@ -167,7 +193,8 @@ def main():
              "peer": lambda: peer_table(a.source),
              "criteria": lambda: criteria_table(a.source),
              "modes": lambda: modes_table(a.source),
-             "perf": lambda: perf_table(a.source)}[a.kind]()
+             "perf": lambda: perf_table(a.source),
+             "seeds": lambda: seeds_table(a.source)}[a.kind]()
     if not a.into:
         print(table)
         return
