@@ -62,8 +62,9 @@ struct Geometry {
 };
 
 // The crack path through the corridor around a -> b (see the header).
-Trace follow(const CrackData& data, const Geometry& g, int total_broken, double ax, double ay, double bx,
-             double by) {
+// `at_contact`: per bond, whether it lies within kContactZone x D of a contact.
+Trace follow(const CrackData& data, const Geometry& g, int total_broken, const std::vector<std::uint8_t>& at_contact,
+             double ax, double ay, double bx, double by) {
     Trace t;
     const double ex = bx - ax, ey = by - ay, len = std::hypot(ex, ey);
     const double d = g.d, h = 0.5 * d;
@@ -178,11 +179,8 @@ Trace follow(const CrackData& data, const Geometry& g, int total_broken, double 
         for (const auto& [b, k] : broken_at) {
             const int i = k / nm, m = k % nm - J - 1;
             if (!cracked[i * nw + path[i]] || (m != path[i] - J - 1 && m != path[i] - J)) continue;
-            if (!std::isfinite(data.normal_deg[b])) continue;
-            bool at_contact = false;  // a contact's crushed cone breaks bonds every way
-            for (double a : data.contact_angles_deg)
-                at_contact |= std::hypot(data.bond_x[b] - g.px(a), data.bond_y[b] - g.py(a)) <= kContactZone * 2 * g.R;
-            if (at_contact) continue;
+            // (a contact's crushed cone breaks bonds every way)
+            if (!std::isfinite(data.normal_deg[b]) || at_contact[b]) continue;
             sum += std::abs(std::cos(data.normal_deg[b] * kPi / 180 - line_normal));
             ++count;
         }
@@ -226,6 +224,7 @@ CrackReport classify(const CrackData& data) {
     // Evidence over all broken bonds: modes, orientation, ring and contact zones.
     r.orientation_histogram.assign(12, 0);
     int ring = 0, at_contacts = 0;
+    std::vector<std::uint8_t> at_contact(data.bonds(), 0);  // broken bonds in a contact zone
     for (int b = 0; b < data.bonds(); ++b) {
         if (!data.broken[b]) continue;
         ++r.broken;
@@ -240,6 +239,7 @@ CrackReport classify(const CrackData& data) {
         for (double a : data.contact_angles_deg)
             if (std::hypot(x - g.px(a), y - g.py(a)) <= kContactZone * D) {
                 ++at_contacts;
+                at_contact[b] = 1;
                 break;
             }
     }
@@ -280,7 +280,7 @@ CrackReport classify(const CrackData& data) {
     const std::vector<double>& ang = data.contact_angles_deg;
     const int nc = static_cast<int>(ang.size());
     auto add = [&](const char* kind, int from, int to, double ax, double ay, double bx, double by) {
-        Trace t = follow(data, g, r.broken, ax, ay, bx, by);
+        Trace t = follow(data, g, r.broken, at_contact, ax, ay, bx, by);
         t.kind = kind;
         t.from = from;
         t.to = to;

@@ -107,17 +107,9 @@ Instant instant(const PyHistory& p, const std::string& at) { return resolve_inst
 
 Image picture(const PyHistory& p, const std::string& at, const std::string& view, const std::string& color,
               int width, int height, bool traces, bool map) {
-    const Instant i = instant(p, at);
-    const FragmentReport f = fragments(*p.h, i, FragmentParams{0.05, false});
-    if (traces || map) {
-        TraceMapOptions t;
-        t.width = width, t.height = height, t.traces = traces;
-        const CrackData data = crack_data(*p.h, i, f);
-        return render_trace_map(data, classify(data), t);
-    }
     CrackImageOptions o;
     o.view = view, o.color = color, o.width = width, o.height = height;
-    return render_crack(*p.h, i, f, o);
+    return render_instant(*p.h, instant(p, at), o, traces, map);
 }
 
 // ---- cases -----------------------------------------------------------------------------------

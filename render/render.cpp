@@ -423,6 +423,18 @@ Image render_crack(const History& h, const Instant& at, const FragmentReport& fr
     return grab(win);
 }
 
+Image render_trace_map(const CrackData& data, const TraceMapOptions& o) {
+    return render_trace_map(data, classify(data), o);
+}
+
+Image render_instant(const History& h, const Instant& at, const CrackImageOptions& o, bool traces, bool map) {
+    const FragmentReport f = fragments(h, at, FragmentParams{0.05, false});
+    if (!traces && !map) return render_crack(h, at, f, o);
+    TraceMapOptions t;
+    t.width = o.width, t.height = o.height, t.traces = traces;
+    return render_trace_map(crack_data(h, at, f), t);
+}
+
 Image render_trace_map(const CrackData& data, const CrackReport& rep, const TraceMapOptions& o) {
     const double R = data.radius, cx = data.centre_x, cy = data.centre_y;
     const int fs = std::max(12, std::min(o.width, o.height) / 42);

@@ -61,6 +61,12 @@ struct TraceMapOptions {
 /// of it (white none, dark red 30% or more), the contacts, the main fragments' shares, and
 /// the traces the classifier found (numbered polylines) with its label in the title.
 Image render_trace_map(const CrackData& data, const CrackReport& report, const TraceMapOptions& o = {});
+/// The same, classifying the data first.
+Image render_trace_map(const CrackData& data, const TraceMapOptions& o = {});
+
+/// The picture `fragkit render` draws of an instant: the crack image, or with `traces` or
+/// `map` the classifier's damage map (with its traces, or alone) at the image's size.
+Image render_instant(const History& h, const Instant& at, const CrackImageOptions& o, bool traces, bool map);
 
 struct Curve {
     std::string name;

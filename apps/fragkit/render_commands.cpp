@@ -47,24 +47,11 @@ void render_command(const RenderArgs& a) {
                 return;
             }
             TraceMapOptions t;
-            t.width = o.width, t.height = o.height;
-            t.traces = a.traces;
-            const CrackData data = read_crack_data(a.history);
-            write_png(render_trace_map(data, classify(data), t), a.out);
-            std::printf("wrote %s (%dx%d, %s)\n", a.out.c_str(), o.width, o.height, a.traces ? "traces" : "damage map");
-            return;
-        }
-        const History h = read_history(a.history);
-        const Instant at = resolve_instant(h, a.at);
-        const FragmentReport f = fragments(h, at, FragmentParams{0.05, false});
-        if (a.traces || a.map) {
-            TraceMapOptions t;
-            t.width = o.width, t.height = o.height;
-            t.traces = a.traces;
-            const CrackData data = crack_data(h, at, f);
-            write_png(render_trace_map(data, classify(data), t), a.out);
+            t.width = o.width, t.height = o.height, t.traces = a.traces;
+            write_png(render_trace_map(read_crack_data(a.history), t), a.out);
         } else {
-            write_png(render_crack(h, at, f, o), a.out);
+            const History h = read_history(a.history);
+            write_png(render_instant(h, resolve_instant(h, a.at), o, a.traces, a.map), a.out);
         }
         std::printf("wrote %s (%dx%d, %s, %.2f s)\n", a.out.c_str(), o.width, o.height,
                     a.traces ? "traces" : a.map ? "damage map" : (o.view + " view").c_str(),
