@@ -114,25 +114,31 @@ Image picture(const PyHistory& p, const std::string& at, const std::string& view
 
 // ---- cases -----------------------------------------------------------------------------------
 
-// The node at a dotted key ("run.max_travel", "walls.0.kind") of a case table, or null.
-toml::node* node_at(toml::table& root, const std::string& key, bool create_last, toml::table** parent,
-                    std::string* last, toml::array** parent_array, std::size_t* index) {
+// Where a dotted key ("run.max_travel", "walls.0.kind") lives in a case table: the table and
+// key, or the array and index, that hold it, and its node (null where it is not set).
+struct Slot {
+    toml::table* table = nullptr;
+    std::string key;
+    toml::array* array = nullptr;
+    std::size_t index = 0;
+    toml::node* node = nullptr;
+};
+
+// `create`: make the missing tables on the way (to set a key in a table the case lacks).
+Slot locate(toml::table& root, const std::string& key, bool create) {
     std::stringstream s(key);
     std::vector<std::string> parts;
     for (std::string part; std::getline(s, part, '.');) parts.push_back(part);
-    if (parts.empty()) return nullptr;
+    if (parts.empty()) throw py::key_error("an empty key");
     toml::node* at = &root;
-    for (std::size_t k = 0; k < parts.size(); ++k) {
+    for (std::size_t k = 0;; ++k) {
         const bool final = k + 1 == parts.size();
+        toml::node* next = nullptr;
+        Slot slot;
         if (toml::table* t = at->as_table()) {
-            toml::node* next = t->get(parts[k]);
-            if (!next && !final && create_last) next = &t->insert_or_assign(parts[k], toml::table{}).first->second;
-            if (final) {
-                *parent = t, *last = parts[k], *parent_array = nullptr;
-                return next;
-            }
-            if (!next) return nullptr;
-            at = next;
+            next = t->get(parts[k]);
+            if (!next && !final && create) next = &t->insert_or_assign(parts[k], toml::table{}).first->second;
+            slot.table = t, slot.key = parts[k];
         } else if (toml::array* a = at->as_array()) {
             std::size_t i = 0;
             try {
@@ -141,16 +147,18 @@ toml::node* node_at(toml::table& root, const std::string& key, bool create_last,
                 throw py::key_error(key + ": '" + parts[k] + "' is not an index into an array");
             }
             if (i >= a->size()) throw py::key_error(key + ": index " + parts[k] + " past the array's " + std::to_string(a->size()));
-            if (final) {
-                *parent = nullptr, *parent_array = a, *index = i;
-                return a->get(i);
-            }
-            at = a->get(i);
+            next = a->get(i);
+            slot.array = a, slot.index = i;
         } else {
             throw py::key_error(key + ": '" + parts[k - 1] + "' is a value, not a table");
         }
+        if (final) {
+            slot.node = next;
+            return slot;
+        }
+        if (!next) return {};
+        at = next;
     }
-    return nullptr;
 }
 
 py::object to_python(const toml::node& n) {
@@ -182,14 +190,10 @@ std::string dump(const toml::table& t) {
 // The text with `key` set to `value`; the caller checks it with parse_case.
 std::string with_value(const std::string& text, const std::string& key, const py::object& value) {
     toml::table root = parse(text);
-    toml::table* parent = nullptr;
-    toml::array* array = nullptr;
-    std::string last;
-    std::size_t index = 0;
-    node_at(root, key, true, &parent, &last, &array, &index);
+    const Slot slot = locate(root, key, true);
     auto put = [&](auto v) {
-        if (parent) parent->insert_or_assign(last, v);
-        else if (array) array->replace(array->cbegin() + static_cast<std::ptrdiff_t>(index), v);
+        if (slot.table) slot.table->insert_or_assign(slot.key, v);
+        else if (slot.array) slot.array->replace(slot.array->cbegin() + static_cast<std::ptrdiff_t>(slot.index), v);
         else throw py::key_error(key);
     };
     if (py::isinstance<py::bool_>(value)) put(value.cast<bool>());
@@ -385,11 +389,7 @@ PYBIND11_MODULE(_fragkit, m) {
     m.def("check_case_file", [](const std::string& path) { read_case(path); });
     m.def("case_value", [](const std::string& text, const std::string& key) {
         toml::table root = parse(text);
-        toml::table* parent = nullptr;
-        toml::array* array = nullptr;
-        std::string last;
-        std::size_t index = 0;
-        const toml::node* n = node_at(root, key, false, &parent, &last, &array, &index);
+        const toml::node* n = locate(root, key, false).node;
         if (!n) throw py::key_error(key + ": not set in this case (its default applies; docs/case-format.md)");
         return to_python(*n);
     });
