@@ -10,3 +10,6 @@ target_include_directories(fragkit_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragkit_render PUBLIC fragkit::analysis
   PRIVATE ${VTK_LIBRARIES} OpenGL::EGL OpenGL::OpenGL ${CMAKE_DL_LIBS} fragkit_warnings)
 vtk_module_autoinit(TARGETS fragkit_render MODULES ${VTK_LIBRARIES})
+
+# The browser viewer's page (fragkit view): no VTK, only the history and the analysis.
+include(${PROJECT_SOURCE_DIR}/viewer/viewer.cmake)

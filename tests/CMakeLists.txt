@@ -52,3 +52,10 @@ if(TARGET _fragkit)
                    --output-dir ${CMAKE_CURRENT_BINARY_DIR}/notebook ${PROJECT_SOURCE_DIR}/examples/python.ipynb)
   set_tests_properties(python.notebook PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+
+# fragkit view's page in headless Chromium (tests/viewer/test_view.py).
+if(FRAGKIT_WITH_RENDER)
+  add_test(NAME viewer.page
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+  set_tests_properties(viewer.page PROPERTIES ENVIRONMENT "FRAGKIT=$<TARGET_FILE:fragkit>")
+endif()

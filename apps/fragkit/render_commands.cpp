@@ -5,6 +5,7 @@
 //   fragkit render CRACKS.txt --traces|--map -o map.png   (a file from classify --save-data)
 //   fragkit plot RUN.h5 [RUN2.h5 ...] -o fd.png [--csv FILE] [--title T]
 //   fragkit export RUN.h5 -o DIR/
+//   fragkit view RUN.h5 -o view.html
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "analysis/crack_data_io.h"
 #include "commands.h"
 #include "render/render.h"
+#include "render/viewer_page.h"
 
 namespace fragkit::cli {
 namespace {
@@ -106,6 +108,22 @@ void export_command(const RenderArgs& a) {
     }
 }
 
+void view_command(const RenderArgs& a) {
+    try {
+        const ViewerPageInfo info = write_viewer_page(read_history(a.history), a.out);
+        std::printf("wrote %s (%.1f MB: %d frames, %d breaks, positions to %.1f um); open it in a "
+                    "browser, no server needed\n",
+                    a.out.c_str(), static_cast<double>(info.bytes) / 1e6, info.frames, info.events,
+                    1e6 * info.resolution);
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit view: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit view: %s\n", e.what());
+        set_exit_code(1);
+    }
+}
+
 }  // namespace
 
 void add_render(CLI::App& app) {
@@ -145,6 +163,14 @@ void add_render(CLI::App& app) {
         cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
         cmd->add_option("-o,--out", a->out, "directory to write")->required();
         cmd->callback([a] { export_command(*a); });
+    }
+    {
+        auto a = std::make_shared<RenderArgs>();
+        CLI::App* cmd = app.add_subcommand(
+            "view", "interactive 3D viewer in one HTML file (WebGL; opens from disk, no network)");
+        cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+        cmd->add_option("-o,--out", a->out, "HTML file to write")->required();
+        cmd->callback([a] { view_command(*a); });
     }
 }
 

@@ -394,6 +394,7 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         Keys k(*t, path, "output.");
         c.output.snapshot_every_travel = k.number("snapshot_every_travel", 0.0, 0, 1, false, " [m]");
         c.output.snapshot_travels = k.numbers("snapshot_travels", 0.0);
+        c.output.frames = k.integer("frames", 0, 0, 10000);
         c.output.checkpoint_every = k.integer("checkpoint_every", c.output.checkpoint_every, 0, 1000000000);
         k.finish();
     }

@@ -3,6 +3,7 @@
 // throws InputError("FILE:LINE:COLUMN: key 'a.b': expected ..., got ...").
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,15 @@ struct RunControl {
 struct OutputControl {
     double snapshot_every_travel = 0;       ///< snapshots every this much travel [m]; 0 = none
     std::vector<double> snapshot_travels;   ///< and at these travels [m]
+    /// Frames for a film (`fragkit animate`, the viewer): a snapshot every max_travel / frames
+    /// of travel as well; 0 = none.
+    int frames = 0;
+    /// The travel between interval snapshots [m]: the finer of the two keys; 0 = none.
+    double snapshot_spacing(double max_travel) const {
+        const double film = frames > 0 ? max_travel / frames : 0;
+        if (film > 0 && snapshot_every_travel > 0) return std::min(film, snapshot_every_travel);
+        return film > 0 ? film : snapshot_every_travel;
+    }
     long checkpoint_every = 25000;          ///< checkpoint interval [steps]; 0 = none
 };
 

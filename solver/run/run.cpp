@@ -331,7 +331,7 @@ RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
     st.writer = std::make_unique<HistoryWriter>(opt.history_path, std::move(h));
     st.writer->history().snapshots.push_back(take_snapshot(sim, "start", st.writer->history().top_wall));
     st.writer->flush();
-    st.loop.next_snap = c.output.snapshot_every_travel;
+    st.loop.next_snap = c.output.snapshot_spacing(c.run.max_travel);
     st.loop.next_checkpoint = sim.step + every;
     return st;
 }
@@ -446,7 +446,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         }
         if (loop.next_snap > 0 && travel >= loop.next_snap) {
             hist.snapshots.push_back(take_snapshot(sim, "interval", top));
-            loop.next_snap += c.output.snapshot_every_travel;
+            loop.next_snap += c.output.snapshot_spacing(c.run.max_travel);
         }
         // The guard watches until the load has fallen to half its peak: before that a grain
         // that moves as a whole is sliding out, not breaking (frictionless convex walls leave
