@@ -4,7 +4,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonTransforms FiltersSources FiltersCore FiltersGeneral
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2
   ChartsCore ViewsContext2D InteractionStyle IOImage IOXML)
-add_library(fragkit_render STATIC egl_context.cpp render.cpp paraview.cpp)
+add_library(fragkit_render STATIC egl_context.cpp render.cpp paraview.cpp film.cpp)
 add_library(fragkit::render ALIAS fragkit_render)
 target_include_directories(fragkit_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fragkit_render PUBLIC fragkit::analysis

@@ -699,6 +699,10 @@ Image render_chart(const std::vector<Curve>& curves, const ChartOptions& o, Char
         g->x_max = bottom->GetMaximum();
         g->px_min = bottom->GetPoint1()[0];
         g->px_max = bottom->GetPoint2()[0];
+        g->y_min = left->GetMinimum();
+        g->y_max = left->GetMaximum();
+        g->py_min = left->GetPoint1()[1];
+        g->py_max = left->GetPoint2()[1];
     }
     return grab(win);
 }

@@ -87,6 +87,8 @@ struct ChartOptions {
 struct ChartGeometry {
     double x_min = 0, x_max = 0;    ///< data range of the x axis [mm]
     double px_min = 0, px_max = 0;  ///< its pixel columns
+    double y_min = 0, y_max = 0;    ///< data range of the y axis [kN]
+    double py_min = 0, py_max = 0;  ///< its pixel rows, counted up from the image's bottom
 };
 
 /// Load (kN) against travel (mm), one line per curve, a legend, peaks marked.

@@ -22,7 +22,7 @@ add_executable(fragkit_tests
   analysis/modes_test.cpp
 )
 if(TARGET fragkit_render)
-  target_sources(fragkit_tests PRIVATE render/render_test.cpp)
+  target_sources(fragkit_tests PRIVATE render/render_test.cpp render/film_test.cpp)
   target_link_libraries(fragkit_tests PRIVATE fragkit::render)
 endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -53,9 +53,14 @@ if(TARGET _fragkit)
   set_tests_properties(python.notebook PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 
-# fragkit view's page in headless Chromium (tests/viewer/test_view.py).
+# fragkit view's page in headless Chromium, and fragkit animate's films through ffprobe.
 if(FRAGKIT_WITH_RENDER)
-  add_test(NAME viewer.page
-           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
-  set_tests_properties(viewer.page PROPERTIES ENVIRONMENT "FRAGKIT=$<TARGET_FILE:fragkit>")
+  foreach(t page:test_view film:test_animate)
+    string(REPLACE ":" ";" t ${t})
+    list(GET t 0 name)
+    list(GET t 1 file)
+    add_test(NAME viewer.${name}
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer/${file}.py)
+    set_tests_properties(viewer.${name} PROPERTIES ENVIRONMENT "FRAGKIT=$<TARGET_FILE:fragkit>")
+  endforeach()
 endif()

@@ -6,12 +6,19 @@
 //   fragkit plot RUN.h5 [RUN2.h5 ...] -o fd.png [--csv FILE] [--title T]
 //   fragkit export RUN.h5 -o DIR/
 //   fragkit view RUN.h5 -o view.html
+//   fragkit animate RUN.h5 -o crack.mp4|crack.gif [--fps 30] [--seconds 10] [--view axial|oblique]
+//                   [--color fragment|damage] [--size WxH]
+#include <unistd.h>
+
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 
 #include "analysis/crack_data_io.h"
 #include "commands.h"
+#include "render/film.h"
 #include "render/render.h"
 #include "render/viewer_page.h"
 
@@ -21,6 +28,7 @@ namespace {
 struct RenderArgs {
     std::string history, at = "judge", out, view = "axial", color = "fragment", size = "1200x1200";
     std::string csv, title;
+    double fps = 30, seconds = 10;
     std::vector<std::string> histories;
     bool traces = false, map = false;
 };
@@ -124,6 +132,55 @@ void view_command(const RenderArgs& a) {
     }
 }
 
+// A progress bar on a terminal; a line every 10% otherwise (a log file, a test).
+void film_progress(int done, int total, std::chrono::steady_clock::time_point t0) {
+    static const bool tty = isatty(fileno(stderr));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double left = done > 0 ? s / done * (total - done) : 0;
+    if (tty) {
+        constexpr int kBar = 30;
+        const int filled = kBar * done / total;
+        std::fprintf(stderr, "\rfragkit animate: [%.*s%*s] frame %d/%d, %.0f s left ", filled,
+                     "##############################", kBar - filled, "", done, total, left);
+        if (done == total) std::fputc('\n', stderr);
+    } else if (done == total || (10 * done) / total != (10 * (done - 1)) / total) {
+        std::fprintf(stderr, "fragkit animate: frame %d/%d, %.0f s, %.0f s left\n", done, total, s, left);
+    }
+}
+
+void animate_command(const RenderArgs& a) {
+    FilmOptions o;
+    o.fps = a.fps;
+    o.seconds = a.seconds;
+    o.view = a.view;
+    o.color = a.color;
+    if (!parse_size(a.size, o.width, o.height) || o.width % 2 || o.height % 2) {
+        std::fprintf(stderr, "fragkit animate: --size: expected WxH, even, 64..8192, got %s\n", a.size.c_str());
+        set_exit_code(2);
+        return;
+    }
+    const std::string ext = std::filesystem::path(a.out).extension().string();
+    if (ext != ".mp4" && ext != ".gif") {
+        std::fprintf(stderr, "fragkit animate: -o %s: the film is written as .mp4 (H.264) or .gif\n", a.out.c_str());
+        set_exit_code(2);
+        return;
+    }
+    try {
+        const History h = read_history(a.history);
+        const auto t0 = std::chrono::steady_clock::now();
+        write_film(h, a.out, o, [t0](int done, int total) { film_progress(done, total, t0); });
+        std::printf("wrote %s (%d frames at %g fps, %dx%d, %.1f s)\n", a.out.c_str(),
+                    static_cast<int>(std::lround(o.fps * o.seconds)), o.fps, o.width, o.height,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } catch (const HistoryError& e) {
+        std::fprintf(stderr, "fragkit animate: %s\n", e.what());
+        set_exit_code(2);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "fragkit animate: %s\n", e.what());
+        set_exit_code(1);
+    }
+}
+
 }  // namespace
 
 void add_render(CLI::App& app) {
@@ -171,6 +228,24 @@ void add_render(CLI::App& app) {
         cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
         cmd->add_option("-o,--out", a->out, "HTML file to write")->required();
         cmd->callback([a] { view_command(*a); });
+    }
+    {
+        auto a = std::make_shared<RenderArgs>();
+        a->size = "1280x720";
+        CLI::App* cmd = app.add_subcommand(
+            "animate", "crack-growth film: the crack image beside the load curve, start to end (MP4 or GIF, ffmpeg)");
+        cmd->add_option("history", a->history, "fracture history (run.h5)")->required();
+        cmd->add_option("-o,--out", a->out, "film to write: .mp4 (H.264) or .gif")->required();
+        cmd->add_option("--fps", a->fps, "frames per second")->check(CLI::Range(1.0, 120.0))->capture_default_str();
+        cmd->add_option("--seconds", a->seconds, "the film's length; frames = fps x seconds")
+            ->check(CLI::Range(0.1, 600.0))->capture_default_str();
+        cmd->add_option("--view", a->view, "axial | oblique")
+            ->check(CLI::IsMember({"axial", "oblique"}))->capture_default_str();
+        cmd->add_option("--color", a->color, "fragment | damage")
+            ->check(CLI::IsMember({"fragment", "damage"}))->capture_default_str();
+        cmd->add_option("--size", a->size, "WxH pixels, even (the crack image is HxH, the curve beside it)")
+            ->capture_default_str();
+        cmd->callback([a] { animate_command(*a); });
     }
 }
 

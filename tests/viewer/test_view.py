@@ -2,51 +2,25 @@
 with no server and no network, at the start and at the end of a real run. Each check is
 something a person would see: no broken bond at the start, a band of them at the end, the
 fragment colours, the page's own fragment count equal to `fragkit fragments`, and no error on
-the page's console. Run by CTest (viewer.page) with FRAGKIT the command."""
+the page's console. Run by CTest (viewer.page) with FRAGKIT the command (conftest.py)."""
 import colorsys
 import json
 import os
 import re
 import subprocess
 import tempfile
-from pathlib import Path
 
 import matplotlib.colors
 import matplotlib.image
 import numpy as np
 import pytest
 
-FRAGKIT = os.environ["FRAGKIT"]
+from conftest import fragkit
+
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 WINDOW = (1400, 900)
 # The 3D view's part of the window: left of the 440 px side panel, above the controls.
 VIEW = (slice(0, 820), slice(0, 940))
-
-# A Brazilian test on a small grain, with frames for the slider.
-CASE = """name = "view_small"
-[grain]
-diameter = 0.03
-height = 0.012
-ball_diameter = 0.003
-[[walls]]
-kind = "plate"
-angle_deg = 90
-speed = 0.01
-[[walls]]
-kind = "plate"
-angle_deg = 270
-speed = 0.01
-[run]
-max_travel = 0.002
-settle_steps = 500
-[output]
-frames = 40
-"""
-
-
-def fragkit(*args):
-    return subprocess.run([FRAGKIT, *args], check=True, capture_output=True, text=True).stdout
-
 
 def chromium(url, *mode):
     """Run headless Chromium on the page (the flags this machine's closed network needs)."""
@@ -60,11 +34,8 @@ def chromium(url, *mode):
 
 
 @pytest.fixture(scope="module")
-def page(tmp_path_factory):
-    d = tmp_path_factory.mktemp("view")
-    (d / "case.toml").write_text(CASE)
-    fragkit("run", str(d / "case.toml"), "-o", str(d / "out"), "--threads", "1")
-    h5 = d / "out" / "run.h5"
+def page(small_run):
+    d, h5 = small_run
     printed = fragkit("view", str(h5), "-o", str(d / "view.html"))
     return d, h5, d / "view.html", printed
 

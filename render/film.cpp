@@ -1,0 +1,206 @@
+#include "render/film.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "analysis/fragments.h"
+
+namespace fragkit {
+namespace {
+
+// The snapshots with positions, in time order, one per step.
+std::vector<const Snapshot*> timeline(const History& h) {
+    std::vector<const Snapshot*> f;
+    for (const Snapshot& s : h.snapshots)
+        if (s.x.cols() == h.balls()) f.push_back(&s);
+    std::stable_sort(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step < b->step; });
+    f.erase(std::unique(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step == b->step; }),
+            f.end());
+    if (f.empty()) throw HistoryError(h.path + ": the history has no snapshot of the balls to film");
+    return f;
+}
+
+// The top wall's travel and load at t, linear between the series rows around it.
+std::pair<double, double> load_at(const History& h, double t) {
+    const auto& s = h.series;
+    if (s.empty()) return {0, 0};
+    const auto it = std::upper_bound(s.begin(), s.end(), t, [](double v, const SeriesRow& r) { return v < r.time; });
+    if (it == s.begin()) return {s.front().travel[h.top_wall], s.front().force[h.top_wall]};
+    if (it == s.end()) return {s.back().travel[h.top_wall], s.back().force[h.top_wall]};
+    const SeriesRow &a = *(it - 1), &b = *it;
+    const double w = b.time > a.time ? (t - a.time) / (b.time - a.time) : 0;
+    return {a.travel[h.top_wall] + w * (b.travel[h.top_wall] - a.travel[h.top_wall]),
+            a.force[h.top_wall] + w * (b.force[h.top_wall] - a.force[h.top_wall])};
+}
+
+void fill_disc(Image& img, double cx, double cy, double r, const std::array<int, 3>& c) {
+    for (int y = std::max(0, static_cast<int>(cy - r)); y <= std::min(img.height - 1, static_cast<int>(cy + r)); ++y)
+        for (int x = std::max(0, static_cast<int>(cx - r)); x <= std::min(img.width - 1, static_cast<int>(cx + r)); ++x)
+            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
+                for (int k = 0; k < 3; ++k) img.rgb[3 * (static_cast<std::size_t>(y) * img.width + x) + k] = static_cast<std::uint8_t>(c[k]);
+}
+
+// The instant's mark on the chart: a vertical line at its travel and a dot on the curve.
+constexpr std::array<int, 3> kCursor{213, 68, 0};
+
+void mark_instant(Image& chart, const ChartGeometry& g, double travel_mm, double load_kN) {
+    const auto col = [&](double v) { return g.px_min + (v - g.x_min) / (g.x_max - g.x_min) * (g.px_max - g.px_min); };
+    const auto row = [&](double v) {
+        return chart.height - 1 - (g.py_min + (v - g.y_min) / (g.y_max - g.y_min) * (g.py_max - g.py_min));
+    };
+    const double x = col(travel_mm);
+    const int top = static_cast<int>(row(g.y_max)), bottom = static_cast<int>(row(g.y_min));
+    for (int y = std::max(0, top); y <= std::min(chart.height - 1, bottom); ++y)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = static_cast<int>(std::lround(x)) + dx;
+            if (xx < 0 || xx >= chart.width) continue;
+            for (int k = 0; k < 3; ++k) chart.rgb[3 * (static_cast<std::size_t>(y) * chart.width + xx) + k] = static_cast<std::uint8_t>(kCursor[k]);
+        }
+    fill_disc(chart, x, row(load_kN), std::max(5.0, chart.height / 90.0), kCursor);
+}
+
+// Place `part` into `frame` with its top-left corner at (x0, 0).
+void blit(Image& frame, const Image& part, int x0) {
+    for (int y = 0; y < std::min(frame.height, part.height); ++y)
+        std::copy_n(part.rgb.begin() + 3 * static_cast<std::ptrdiff_t>(y) * part.width,
+                    3 * std::min(part.width, frame.width - x0),
+                    frame.rgb.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * frame.width + x0));
+}
+
+}  // namespace
+
+std::vector<double> film_times(const History& h, int frames) {
+    const std::vector<const Snapshot*> f = timeline(h);
+    const double t0 = f.front()->time;
+    const double t1 = std::max(f.back()->time, h.series.empty() ? t0 : h.series.back().time);
+    std::vector<double> t(std::max(frames, 1));
+    for (std::size_t k = 0; k < t.size(); ++k)
+        t[k] = t.size() == 1 ? t1 : t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(t.size() - 1);
+    return t;
+}
+
+Instant interpolated_instant(const History& h, double t, Snapshot& storage) {
+    const std::vector<const Snapshot*> f = timeline(h);
+    std::size_t k = 0;
+    while (k + 1 < f.size() && f[k + 1]->time <= t) ++k;
+    const Snapshot& a = *f[k];
+    const Snapshot& b = k + 1 < f.size() ? *f[k + 1] : a;
+    const double w = b.time > a.time ? std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0) : 0;
+    // Positions and walls only: contacts and intact flags are the snapshots' own, not t's.
+    storage = Snapshot{};
+    storage.label.append("interpolated");
+    storage.step = a.step;
+    storage.time = t;
+    storage.x = a.x + w * (b.x - a.x);
+    storage.wall_points = a.wall_points.cols() == b.wall_points.cols() ? Eigen::Matrix3Xd(a.wall_points + w * (b.wall_points - a.wall_points))
+                                                                        : a.wall_points;
+    const auto [travel, load] = load_at(h, t);
+    storage.travel = travel;
+    storage.load = load;
+    Instant in;
+    char label[48];
+    std::snprintf(label, sizeof label, "t=%.6g", t);
+    in.label = label;
+    in.time = t;
+    in.step = a.step;
+    in.travel = travel;
+    in.load = load;
+    in.positions = &storage;
+    in.intact.assign(h.bonds(), 1);
+    for (const BondBreakEvent& e : h.events)
+        if (e.time <= t) in.intact[e.bond] = 0;
+    return in;
+}
+
+void render_film(const History& h, const FilmOptions& o, const std::function<void(int, int, const Image&)>& frame) {
+    const int n = std::max(1, static_cast<int>(std::lround(o.fps * o.seconds)));
+    const std::vector<double> times = film_times(h, n);
+    // The chart once; each frame copies it and marks its instant.
+    const int side = o.height, chart_w = o.width - side;
+    ChartOptions co;
+    co.width = chart_w;
+    co.height = o.height;
+    co.title = "Load against displacement";
+    ChartGeometry g;
+    const bool have_curve = chart_w >= 64 && !h.series.empty() && !h.walls.empty();
+    Image chart;
+    if (have_curve) chart = render_chart({load_curve(h)}, co, &g);
+    const double t_start = times.front();
+    Image img;
+    img.width = o.width;
+    img.height = o.height;
+    for (int k = 0; k < n; ++k) {
+        Snapshot storage;
+        const Instant at = interpolated_instant(h, times[k], storage);
+        const FragmentReport fr = fragments(h, at, FragmentParams{0.05, false});
+        CrackImageOptions ci;
+        ci.view = o.view;
+        ci.color = o.color;
+        ci.width = have_curve ? side : o.width;
+        ci.height = o.height;
+        char title[200];
+        std::snprintf(title, sizeof title, "%s   t = %.2f ms   travel %.3f mm   load %.2f kN", h.case_name.c_str(),
+                      1e3 * (at.time - t_start), 1e3 * at.travel, 1e-3 * at.load);
+        ci.title = title;
+        const Image crack = render_crack(h, at, fr, ci);
+        img.rgb.assign(3 * static_cast<std::size_t>(img.width) * img.height, 255);
+        blit(img, crack, 0);
+        if (have_curve) {
+            Image c = chart;
+            mark_instant(c, g, 1e3 * at.travel, 1e-3 * at.load);
+            blit(img, c, side);
+        }
+        frame(k, n, img);
+    }
+}
+
+void write_film(const History& h, const std::string& path, const FilmOptions& o,
+                const std::function<void(int, int)>& progress) {
+    namespace fs = std::filesystem;
+    const std::string ext = fs::path(path).extension().string();
+    if (ext != ".mp4" && ext != ".gif") throw std::invalid_argument(path + ": the film must be .mp4 or .gif");
+    if (o.width % 2 || o.height % 2) throw std::invalid_argument("the film's width and height must be even");
+    char size[32], rate[32];
+    std::snprintf(size, sizeof size, "%dx%d", o.width, o.height);
+    std::snprintf(rate, sizeof rate, "%.6g", o.fps);
+    const std::string tmp = path + ".part" + ext;
+    // Raw RGB frames on ffmpeg's standard input; the output is renamed into place when whole.
+    std::string cmd = "ffmpeg -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s ";
+    cmd.append(size).append(" -r ").append(rate).append(" -i - ");
+    if (ext == ".mp4")
+        cmd += "-c:v libx264 -preset medium -crf 20 -pix_fmt yuv420p -movflags +faststart ";
+    else
+        cmd += "-vf \"split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer\" ";
+    cmd += '\'';  // the path in single quotes, each ' in it as '\''
+    for (char c : tmp) {
+        if (c == '\'') cmd.append("'\\''");
+        else cmd += c;
+    }
+    cmd.append("' 2>&1");
+    FILE* pipe = popen(cmd.c_str(), "w");
+    if (!pipe) throw std::runtime_error("cannot start ffmpeg (install Debian's ffmpeg): " + cmd);
+    bool ok = true;
+    try {
+        render_film(h, o, [&](int k, int n, const Image& img) {
+            if (ok && std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) != img.rgb.size()) ok = false;
+            if (progress) progress(k + 1, n);
+        });
+    } catch (...) {
+        pclose(pipe);
+        fs::remove(tmp);
+        throw;
+    }
+    const int status = pclose(pipe);
+    if (!ok || status != 0) {
+        fs::remove(tmp);
+        throw std::runtime_error(status == 127 * 256 ? "ffmpeg not found (install Debian's ffmpeg)"
+                                                     : "ffmpeg failed writing " + path + ": " + cmd);
+    }
+    fs::rename(tmp, path);
+}
+
+}  // namespace fragkit

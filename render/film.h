@@ -1,0 +1,40 @@
+// Crack-growth films of a saved run (`fragkit animate`): frames from the start of loading to
+// the end, each the crack image at that instant beside the load curve with the instant marked,
+// encoded by Debian's ffmpeg into H.264 MP4 or a GIF.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "render/render.h"
+
+namespace fragkit {
+
+struct FilmOptions {
+    double fps = 30;
+    double seconds = 10;              ///< the film's length; frames = fps x seconds
+    std::string view = "axial";       ///< axial | oblique
+    std::string color = "fragment";   ///< fragment | damage
+    int width = 1280, height = 720;   ///< even: H.264's 4:2:0 colour needs it
+};
+
+/// The instants of the frames: evenly spaced in time from the start snapshot to the last
+/// sample of the run [s].
+std::vector<double> film_times(const History& h, int frames);
+
+/// An instant at any time: bonds broken by then from the events, positions and wall points
+/// interpolated linearly between the snapshots around it (held before the first and after the
+/// last). `storage` receives the interpolated snapshot the instant points at.
+Instant interpolated_instant(const History& h, double t, Snapshot& storage);
+
+/// Render every frame in order and hand each to `frame` (index, count, image).
+void render_film(const History& h, const FilmOptions& o,
+                 const std::function<void(int, int, const Image&)>& frame);
+
+/// Render the film and encode it with ffmpeg: H.264 MP4 for a .mp4 path, a GIF (its own
+/// palette) for .gif. `progress` is called after each frame. Throws std::runtime_error when
+/// ffmpeg is missing or fails, naming the command.
+void write_film(const History& h, const std::string& path, const FilmOptions& o,
+                const std::function<void(int, int)>& progress = {});
+
+}  // namespace fragkit
