@@ -21,7 +21,9 @@
 #include "analysis/fragments.h"
 #include "apps/fragkit/reports.h"
 #include "apps/fragkit/study.h"
+#include "render/film.h"
 #include "render/render.h"
+#include "render/viewer_page.h"
 #include "solver/run/run.h"
 
 namespace py = pybind11;
@@ -376,6 +378,17 @@ PYBIND11_MODULE(_fragkit, m) {
         return a;
     });
     m.def("export_paraview", [](const PyHistory& p, const std::string& dir) { return export_paraview(*p.h, dir); });
+    m.def("view", [](const PyHistory& p, const std::string& path) {
+        const ViewerPageInfo info = write_viewer_page(*p.h, path);
+        return py::dict(py::arg("bytes") = info.bytes, py::arg("frames") = info.frames, py::arg("events") = info.events);
+    });
+    m.def("animate", [](const PyHistory& p, const std::string& path, double fps, double seconds, const std::string& view,
+                        const std::string& color, const std::string& pace, int width, int height) {
+        FilmOptions o;
+        o.fps = fps, o.seconds = seconds, o.view = view, o.color = color, o.pace = pace, o.width = width, o.height = height;
+        py::gil_scoped_release nogil;
+        write_film(*p.h, path, o);
+    });
     m.def("encode_png", [](py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> rgb) {
         if (rgb.ndim() != 3 || rgb.shape(2) != 3) throw py::value_error("expected an (height, width, 3) array");
         Image img;

@@ -73,13 +73,45 @@ void blit(Image& frame, const Image& part, int x0) {
 
 }  // namespace
 
-std::vector<double> film_times(const History& h, int frames) {
+std::vector<double> film_times(const History& h, int frames, const std::string& pace) {
+    if (pace != "time" && pace != "breaks") throw std::invalid_argument("film pace must be time or breaks, got " + pace);
     const std::vector<const Snapshot*> f = timeline(h);
     const double t0 = f.front()->time;
     const double t1 = std::max(f.back()->time, h.series.empty() ? t0 : h.series.back().time);
     std::vector<double> t(std::max(frames, 1));
-    for (std::size_t k = 0; k < t.size(); ++k)
-        t[k] = t.size() == 1 ? t1 : t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(t.size() - 1);
+    if (t.size() == 1) return {t1};
+    // The breaks after loading began, in time order.
+    std::vector<double> breaks;
+    for (const BondBreakEvent& e : h.events)
+        if (e.time > t0 && e.time <= t1) breaks.push_back(e.time);
+    std::sort(breaks.begin(), breaks.end());
+    const double span = t1 - t0;
+    const bool by_breaks = pace == "breaks" && !breaks.empty() && span > 0;
+    // The film's clock u(t) in [0, 1]: the share of the time, or with "breaks" the mean of the
+    // shares of the time and of the breaks. Frame k is the first t with u(t) >= k / (n - 1).
+    const auto u = [&](double tt) {
+        const double time_share = (tt - t0) / span;
+        if (!by_breaks) return time_share;
+        const double broken = static_cast<double>(std::upper_bound(breaks.begin(), breaks.end(), tt) - breaks.begin());
+        return 0.5 * time_share + 0.5 * broken / static_cast<double>(breaks.size());
+    };
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const double target = static_cast<double>(k) / static_cast<double>(t.size() - 1);
+        if (!by_breaks) {
+            t[k] = t0 + span * target;
+            continue;
+        }
+        double lo = t0, hi = t1;  // u(lo) < target <= u(hi), by bisection to rounding
+        if (u(lo) >= target) {
+            t[k] = lo;
+            continue;
+        }
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * span; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (u(mid) >= target ? hi : lo) = mid;
+        }
+        t[k] = hi;
+    }
     return t;
 }
 
@@ -118,7 +150,7 @@ Instant interpolated_instant(const History& h, double t, Snapshot& storage) {
 
 void render_film(const History& h, const FilmOptions& o, const std::function<void(int, int, const Image&)>& frame) {
     const int n = std::max(1, static_cast<int>(std::lround(o.fps * o.seconds)));
-    const std::vector<double> times = film_times(h, n);
+    const std::vector<double> times = film_times(h, n, o.pace);
     // The chart once; each frame copies it and marks its instant.
     const int side = o.height, chart_w = o.width - side;
     ChartOptions co;

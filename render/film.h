@@ -15,12 +15,16 @@ struct FilmOptions {
     double seconds = 10;              ///< the film's length; frames = fps x seconds
     std::string view = "axial";       ///< axial | oblique
     std::string color = "fragment";   ///< fragment | damage
+    /// How the frames are spread over the run: "time" evenly in time (the run's own pace: the
+    /// split at the peak passes in a few frames); "breaks" half the film evenly in time and half
+    /// evenly in bonds broken, so that the failure gets the frames it needs to be seen.
+    std::string pace = "breaks";
     int width = 1280, height = 720;   ///< even: H.264's 4:2:0 colour needs it
 };
 
-/// The instants of the frames: evenly spaced in time from the start snapshot to the last
-/// sample of the run [s].
-std::vector<double> film_times(const History& h, int frames);
+/// The instants of the frames from the start snapshot to the last sample of the run [s],
+/// spread as FilmOptions::pace says.
+std::vector<double> film_times(const History& h, int frames, const std::string& pace = "time");
 
 /// An instant at any time: bonds broken by then from the events, positions and wall points
 /// interpolated linearly between the snapshots around it (held before the first and after the

@@ -7,7 +7,7 @@
 //   fragkit export RUN.h5 -o DIR/
 //   fragkit view RUN.h5 -o view.html
 //   fragkit animate RUN.h5 -o crack.mp4|crack.gif [--fps 30] [--seconds 10] [--view axial|oblique]
-//                   [--color fragment|damage] [--size WxH]
+//                   [--color fragment|damage] [--pace breaks|time] [--size WxH]
 #include <unistd.h>
 
 #include <chrono>
@@ -29,6 +29,7 @@ struct RenderArgs {
     std::string history, at = "judge", out, view = "axial", color = "fragment", size = "1200x1200";
     std::string csv, title;
     double fps = 30, seconds = 10;
+    std::string pace = "breaks";
     std::vector<std::string> histories;
     bool traces = false, map = false;
 };
@@ -154,6 +155,7 @@ void animate_command(const RenderArgs& a) {
     o.seconds = a.seconds;
     o.view = a.view;
     o.color = a.color;
+    o.pace = a.pace;
     if (!parse_size(a.size, o.width, o.height) || o.width % 2 || o.height % 2) {
         std::fprintf(stderr, "fragkit animate: --size: expected WxH, even, 64..8192, got %s\n", a.size.c_str());
         set_exit_code(2);
@@ -243,6 +245,9 @@ void add_render(CLI::App& app) {
             ->check(CLI::IsMember({"axial", "oblique"}))->capture_default_str();
         cmd->add_option("--color", a->color, "fragment | damage")
             ->check(CLI::IsMember({"fragment", "damage"}))->capture_default_str();
+        cmd->add_option("--pace", a->pace, "breaks: half the frames spread in time, half in bonds broken, so the "
+                                           "failure is seen | time: evenly in time, the run's own pace")
+            ->check(CLI::IsMember({"breaks", "time"}))->capture_default_str();
         cmd->add_option("--size", a->size, "WxH pixels, even (the crack image is HxH, the curve beside it)")
             ->capture_default_str();
         cmd->callback([a] { animate_command(*a); });

@@ -23,6 +23,7 @@
 #include "study.h"
 #include "reports.h"
 #include "render/render.h"
+#include "render/viewer_page.h"
 #include "solver/run/run.h"
 
 namespace fragkit::study {
@@ -105,7 +106,7 @@ struct Row {
     };
     std::vector<Prediction> predicted;
     std::string strength_basis;
-    std::string history, crack_peak, crack_judge, traces;
+    std::string history, crack_peak, crack_judge, traces, viewer;
     std::string mode_detail;  ///< the label with its secondary patterns and any bridge
     std::string judged_at;    ///< the instant the mode was judged at (resolve_instant "judge")
     Curve curve;
@@ -411,6 +412,9 @@ Row analyse(const Job& j, const fs::path& out, double grain_strength) {
         to.width = to.height = 700;
         write_png(render_trace_map(data, crack, to), traces.string());
         r.traces = fs::relative(traces, out).string();
+        const fs::path viewer = j.dir / "view.html";
+        write_viewer_page(h, viewer.string());
+        r.viewer = fs::relative(viewer, out).string();
     } catch (const std::exception& e) {
         r.mode = std::string("no result: ") + e.what();
     }
@@ -750,12 +754,15 @@ void html_cracks(std::ostream& html, const Report& rep) {
             "(the first after the peak with the pieces apart, else the end: <code>fragkit classify "
             "--at judge</code>), and the classifier's view of that instant: the damage map in the "
             "loading plane with the traces its label rests on (<code>fragkit render --traces</code>; "
-            "docs/crack-modes.md).</p>\n";
+            "docs/crack-modes.md). Each case's 3D viewer (<code>fragkit view</code>) steps through its "
+            "breaks along the load curve.</p>\n";
     for (const Row& r : rep.rows)
         if (!r.crack_judge.empty())
             html << "<h3>" << html_escape(r.name) << ": " << html_escape(r.mode_detail)
                  << (r.broke ? "" : " (" + html_escape(stop_text(r)) + ")") << "</h3><p>judged at the instant "
-                 << html_escape(r.judged_at.substr(r.judged_at.rfind("judge: ", 0) == 0 ? 7 : 0)) << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
+                 << html_escape(r.judged_at.substr(r.judged_at.rfind("judge: ", 0) == 0 ? 7 : 0))
+                 << (r.viewer.empty() ? "" : "; <a href=\"" + r.viewer + "\">watch it break in 3D</a> (fragkit view)")
+                 << "</p><div class=\"imgs\"><img src=\"" << r.crack_peak
                  << "\"> <img src=\"" << r.crack_judge << "\"> <img src=\"" << r.traces << "\"></div>\n";
 }
 

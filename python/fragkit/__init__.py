@@ -28,7 +28,7 @@ import numpy as _np
 
 Error = _fragkit.Error  # a ValueError: a bad file, a bad case value, an unknown instant
 
-__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render", "plot", "export", "study"]
+__all__ = ["Case", "History", "Report", "Picture", "Error", "run", "render", "plot", "export", "view", "animate", "study"]
 
 
 class Report:
@@ -180,6 +180,20 @@ def export(history, out_dir):
     h = history if isinstance(history, History) else History(history)
     _os.makedirs(out_dir, exist_ok=True)
     return _fragkit.export_paraview(h._h, _os.fspath(out_dir))
+
+
+def view(history, path):
+    """The interactive 3D viewer (fragkit view): one HTML file that opens from disk; returns
+    its size in bytes, frames and break events."""
+    h = history if isinstance(history, History) else History(history)
+    return _fragkit.view(h._h, _os.fspath(path))
+
+
+def animate(history, path, fps=30, seconds=10, view="axial", color="fragment", pace="breaks", size=(1280, 720)):
+    """A crack-growth film (fragkit animate): .mp4 (H.264) or .gif, through ffmpeg."""
+    h = history if isinstance(history, History) else History(history)
+    width, height = size
+    _fragkit.animate(h._h, _os.fspath(path), float(fps), float(seconds), view, color, pace, int(width), int(height))
 
 
 def run(case, out_dir, threads=None, progress=None):

@@ -119,6 +119,19 @@ def test_the_chart_and_the_paraview_files_are_the_command_lines(small, tmp_path)
         assert open(f, "rb").read() == (tmp_path / "cli_vtp" / os.path.basename(f)).read_bytes(), f
 
 
+def test_the_viewer_and_the_film_are_the_command_lines(small, tmp_path):
+    d, _, _, h = small
+    run = str(d / "out" / "run.h5")
+    cli("view", run, "-o", str(tmp_path / "cli.html"))
+    info = fragkit.view(h, tmp_path / "py.html")
+    assert (tmp_path / "py.html").read_bytes() == (tmp_path / "cli.html").read_bytes()
+    assert info["bytes"] == (tmp_path / "py.html").stat().st_size and info["events"] == len(h.events["bond"])
+    # The film's encoder output depends on ffmpeg alone: equal inputs give equal files.
+    cli("animate", run, "-o", str(tmp_path / "cli.gif"), "--fps", "4", "--seconds", "1", "--size", "200x120")
+    fragkit.animate(h, tmp_path / "py.gif", fps=4, seconds=1, size=(200, 120))
+    assert (tmp_path / "py.gif").read_bytes() == (tmp_path / "cli.gif").read_bytes()
+
+
 def test_a_case_is_edited_with_the_case_files_checks(small, tmp_path):
     _, case, _, _ = small
     assert case.name == "small" and case["walls.0.kind"] == "plate" and case["grain.ball_diameter"] == 0.003

@@ -48,5 +48,18 @@ TEST(Film, FramesRunEvenlyFromTheStartToTheEnd) {
     for (std::size_t k = 1; k < t.size(); ++k) EXPECT_NEAR(t[k] - t[k - 1], 0.5e-3, 1e-15);
 }
 
+TEST(Film, PacedByBreaksTheFailureGetsHalfTheFrames) {
+    auto p = split();  // every bond breaks at 5e-4 s, half way through the run
+    const std::vector<double> t = film_times(p.h, 11, "breaks");
+    ASSERT_EQ(t.size(), 11u);
+    EXPECT_EQ(t.front(), 0);
+    EXPECT_DOUBLE_EQ(t.back(), 1e-3);
+    // The film's clock is half time, half breaks: up to the breaks it runs at half speed
+    // (0.25 of the film by 5e-4 s), all of them jump it by half, and the last quarter is time.
+    for (int k = 0; k <= 2; ++k) EXPECT_NEAR(t[k], k * 0.2e-3, 1e-12) << k;
+    for (int k = 3; k <= 7; ++k) EXPECT_NEAR(t[k], 5e-4, 1e-12) << k;  // the breaks' instant
+    for (int k = 8; k <= 10; ++k) EXPECT_NEAR(t[k], 5e-4 + (k - 7.5) * 0.2e-3, 1e-12) << k;
+}
+
 }  // namespace
 }  // namespace fragkit
