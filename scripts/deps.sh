@@ -7,7 +7,7 @@ packages=(cmake g++ make pkg-config libeigen3-dev libcgal-dev libhdf5-dev hdf5-t
           libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-h5py
           python3-dev python3-numpy pybind11-dev python3-pytest
           python3-matplotlib jupyter-nbconvert python3-ipykernel
-          chromium ffmpeg)
+          chromium ffmpeg libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -37,6 +37,7 @@ target_compile_definitions(fragkit_tests PRIVATE FRAGKIT_SOURCE_DIR="${PROJECT_S
 if(TARGET fragkit)
 add_test(NAME cli.end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:fragkit>)
 add_test(NAME cli.study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_test.sh $<TARGET_FILE:fragkit>)
+add_test(NAME cli.study_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_mpi_test.sh $<TARGET_FILE:fragkit>)
 add_test(NAME deps.include_direction
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deps/check_includes.py ${PROJECT_SOURCE_DIR})
 endif()

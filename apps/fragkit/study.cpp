@@ -15,11 +15,13 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <thread>
 
 #include "analysis/crack_modes.h"
 #include "analysis/criteria.h"
 #include "analysis/fragments.h"
+#include "ranks.h"
 #include "study.h"
 #include "reports.h"
 #include "render/render.h"
@@ -207,7 +209,9 @@ struct Study {
     fs::path out;
     int cores = 1, njobs = 1, threads = 1, total = 0;
     std::atomic<int> skipped{0}, failed{0};
-    std::mutex io;  ///< one progress line at a time
+    int done = 0;     ///< jobs finished by this process (under io)
+    std::string who;  ///< " [rank R]" over MPI, else empty: whose progress line it is
+    std::mutex io;    ///< one progress line at a time
 };
 
 // The report's contents, built stage by stage from the rows.
@@ -253,79 +257,160 @@ std::vector<Job> plan_study(const StudyArgs& a) {
     return jobs;
 }
 
-// Packings: one per distinct set of packing parameters, built once (in parallel) and shared
-// through REPORT/packings/.
-void build_packings(Study& st) {
+// Packings: one per distinct set of packing parameters, built once and shared through
+// REPORT/packings/. Their file names, and the jobs that use each.
+std::map<std::string, std::vector<int>> packings_of(const Study& st) {
     std::map<std::string, std::vector<int>> by_key;
     for (std::size_t k = 0; k < st.jobs.size(); ++k)
-        if (st.jobs[k].spec.packing_file.empty()) by_key[packing_key(st.jobs[k].spec)].push_back(k);
+        if (st.jobs[k].spec.packing_file.empty()) by_key[packing_key(st.jobs[k].spec)].push_back(static_cast<int>(k));
+    return by_key;
+}
+
+// Build one packing unless its file exists. A failure leaves FILE.failed with the reason, for
+// the ranks waiting on the file (wait_for_packing).
+void build_packing(Study& st, const fs::path& file, const CaseSpec& c) {
+    if (fs::exists(file)) return;
+    try {
+        const Packing p = make_packing(c.packing, c.material.contact);
+        write_ball_list(file.string() + ".tmp", BallList{p.centres, p.radii}, "fragkit study packing for " + c.name);
+        fs::rename(file.string() + ".tmp", file);
+        fs::remove(file.string() + ".failed");
+        std::lock_guard<std::mutex> lock(st.io);
+        std::fprintf(stderr, "fragkit study:%s packed %s (%d balls, %.1f s)\n", st.who.c_str(),
+                     file.filename().c_str(), p.report.balls, p.report.seconds);
+    } catch (const std::exception& e) {
+        std::ofstream(file.string() + ".failed") << e.what() << "\n";
+        throw;
+    }
+}
+
+// Another rank is building the packing: wait for its file (or its failure).
+void wait_for_packing(const fs::path& file) {
+    while (!fs::exists(file)) {
+        if (fs::exists(file.string() + ".failed")) {
+            std::ifstream f(file.string() + ".failed");
+            std::string why;
+            std::getline(f, why);
+            throw std::runtime_error("its packing " + file.filename().string() + " failed: " + why);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+}
+
+void build_packings(Study& st) {
+    const auto by_key = packings_of(st);
     std::vector<std::string> keys;
     for (const auto& [key, members] : by_key) keys.push_back(key);
     parallel(static_cast<int>(keys.size()), st.njobs, st.threads, st.cores, [&](int k, const auto&) {
-        const fs::path file = st.out / "packings" / keys[k];
-        const CaseSpec& c = st.jobs[by_key[keys[k]].front()].spec;
-        if (!fs::exists(file)) {
-            const Packing p = make_packing(c.packing, c.material.contact);
-            write_ball_list(file.string() + ".tmp", BallList{p.centres, p.radii},
-                            "fragkit study packing for " + c.name);
-            fs::rename(file.string() + ".tmp", file);
-            std::lock_guard<std::mutex> lock(st.io);
-            std::fprintf(stderr, "fragkit study: packed %s (%d balls, %.1f s)\n",
-                         file.filename().c_str(), p.report.balls, p.report.seconds);
-        }
+        build_packing(st, st.out / "packings" / keys[k], st.jobs[by_key.at(keys[k]).front()].spec);
     });
     for (const auto& [key, members] : by_key)
         for (int k : members) st.jobs[k].spec.packing_file = (st.out / "packings" / key).string();
-
 }
 
-// Runs every job, in parallel; a finished one (its history reads whole) is skipped, so an
-// interrupted study resumes.
-void run_jobs(Study& st) {
-    std::atomic<int> done{0};
-    const int total = static_cast<int>(st.jobs.size());
-    parallel(total, st.njobs, st.threads, st.cores, [&](int k, const std::function<int()>& threads_now) {
-        Job& j = st.jobs[k];
-        j.dir = st.out / "cases" / j.spec.name;
-        if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
-            // Finished only if its history reads whole: a damaged file, or one of an older
-            // format, is run again rather than reported as a result.
-            std::string why;
-            try {
-                const History old = read_history((j.dir / "run.h5").string());
-                if (!old.snapshot("end")) why = "it has no end snapshot";
-            } catch (const HistoryError& e) {
-                why = e.what();
-            }
-            std::lock_guard<std::mutex> lock(st.io);
-            if (why.empty()) {
-                ++st.skipped;
-                std::fprintf(stderr, "fragkit study: [%d/%d] %s already finished, skipped\n",
-                             ++done, total, j.spec.name.c_str());
-                return;
-            }
-            std::fprintf(stderr, "fragkit study: %s: running it again: %s\n", j.spec.name.c_str(),
-                         why.c_str());
-        }
-        fs::create_directories(j.dir);
-        RunOptions opt;
-        opt.history_path = (j.dir / "run.h5").string();
-        opt.threads = threads_now;
+// The progress tag of a finished job (under io): "[3/14]" in one process; over MPI each rank
+// counts its own, "[rank 1: 3 done here, 14 in all]".
+std::string progress_tag(Study& st) {
+    ++st.done;
+    char buf[96];
+    if (st.who.empty()) std::snprintf(buf, sizeof buf, "[%d/%d]", st.done, st.total);
+    else std::snprintf(buf, sizeof buf, "[%s: %d done here, %d in all]", st.who.c_str() + 2, st.done, st.total);
+    std::string tag = buf;
+    if (!st.who.empty()) tag.erase(tag.find(']'), 1);  // " [rank 1]" -> "rank 1"
+    return tag;
+}
+
+// Run job k; a finished one (its history reads whole) is skipped, so an interrupted study
+// resumes.
+TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
+    Job& j = st.jobs[k];
+    j.dir = st.out / "cases" / j.spec.name;
+    if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
+        // Finished only if its history reads whole: a damaged file, or one of an older
+        // format, is run again rather than reported as a result.
+        std::string why;
         try {
-            const RunSummary s = run_case(j.spec, opt);
-            std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";
-            std::lock_guard<std::mutex> lock(st.io);
-            std::fprintf(stderr, "fragkit study: [%d/%d] %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n",
-                         ++done, total, j.spec.name.c_str(), s.peak_load / 1e3,
-                         s.travel_at_peak * 1e3, s.stop_reason.c_str(), s.wall_seconds);
-        } catch (const std::exception& e) {
-            ++st.failed;
-            std::lock_guard<std::mutex> lock(st.io);
-            std::fprintf(stderr, "fragkit study: [%d/%d] %s failed: %s\n", ++done, total,
-                         j.spec.name.c_str(), e.what());
+            const History old = read_history((j.dir / "run.h5").string());
+            if (!old.snapshot("end")) why = "it has no end snapshot";
+        } catch (const HistoryError& e) {
+            why = e.what();
+        }
+        std::lock_guard<std::mutex> lock(st.io);
+        if (why.empty()) {
+            ++st.skipped;
+            std::fprintf(stderr, "fragkit study: %s %s already finished, skipped\n", progress_tag(st).c_str(),
+                         j.spec.name.c_str());
+            return TaskResult::Skipped;
+        }
+        std::fprintf(stderr, "fragkit study:%s %s: running it again: %s\n", st.who.c_str(), j.spec.name.c_str(),
+                     why.c_str());
+    }
+    fs::create_directories(j.dir);
+    RunOptions opt;
+    opt.history_path = (j.dir / "run.h5").string();
+    opt.threads = threads_now;
+    try {
+        if (!j.spec.packing_file.empty()) wait_for_packing(j.spec.packing_file);
+        const RunSummary s = run_case(j.spec, opt);
+        std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";
+        std::lock_guard<std::mutex> lock(st.io);
+        std::fprintf(stderr, "fragkit study: %s %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n", progress_tag(st).c_str(),
+                     j.spec.name.c_str(), s.peak_load / 1e3, s.travel_at_peak * 1e3, s.stop_reason.c_str(), s.wall_seconds);
+        return TaskResult::Done;
+    } catch (const std::exception& e) {
+        ++st.failed;
+        std::lock_guard<std::mutex> lock(st.io);
+        std::fprintf(stderr, "fragkit study: %s %s failed: %s\n", progress_tag(st).c_str(), j.spec.name.c_str(), e.what());
+        return TaskResult::Failed;
+    }
+}
+
+// Every job, in parallel on this machine.
+void run_jobs(Study& st) {
+    parallel(st.total, st.njobs, st.threads, st.cores,
+             [&](int k, const std::function<int()>& threads_now) { run_job(st, k, threads_now); });
+}
+
+// The expected cost of a job, to hand out the longest first: runs load to max_travel at the
+// most, and confining walls keep a grain loaded longer after its peak.
+double expected_cost(const Job& j) {
+    return j.spec.run.max_travel * static_cast<double>(j.spec.walls.size());
+}
+
+// The study over MPI ranks (docs/cluster.md): the packings, then the jobs, each handed out by
+// rank 0 as ranks become free, the longest first. A job waits for its packing's file if another
+// rank is still building it. On rank 0 the skipped and failed counts are every rank's.
+void run_distributed(Study& st, const Ranks& ranks) {
+    const auto by_key = packings_of(st);
+    std::vector<std::string> keys;
+    for (const auto& [key, members] : by_key) keys.push_back(key);
+    for (const auto& [key, members] : by_key)
+        for (int k : members) st.jobs[k].spec.packing_file = (st.out / "packings" / key).string();
+    std::vector<int> order(keys.size());
+    std::iota(order.begin(), order.end(), 0);
+    distribute(ranks, order, [&](int k) {
+        const fs::path file = st.out / "packings" / keys[k];
+        try {
+            CaseSpec c = st.jobs[by_key.at(keys[k]).front()].spec;
+            c.packing_file.clear();
+            build_packing(st, file, c);
+            return TaskResult::Done;
+        } catch (const std::exception&) {
+            return TaskResult::Failed;  // the jobs on it fail, naming the reason
         }
     });
-
+    order.resize(st.jobs.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return expected_cost(st.jobs[a]) > expected_cost(st.jobs[b]); });
+    const int threads = st.threads;
+    const std::vector<TaskResult> results =
+        distribute(ranks, order, [&](int k) { return run_job(st, k, [threads] { return threads; }); });
+    for (std::size_t k = 0; k < st.jobs.size(); ++k) st.jobs[k].dir = st.out / "cases" / st.jobs[k].spec.name;
+    if (ranks.rank == 0) {
+        st.skipped = static_cast<int>(std::count(results.begin(), results.end(), TaskResult::Skipped));
+        st.failed = static_cast<int>(std::count(results.begin(), results.end(), TaskResult::Failed));
+    }
 }
 
 // The grain strength for the criteria: the diametral plate case's own Brazilian stress (0 if
@@ -802,16 +887,30 @@ void write_html(const Study& st, const Report& rep) {
 
 nlohmann::json run_study(const StudyArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
+    const Ranks ranks = join_ranks();
     Study st(a);
     st.jobs = plan_study(a);
     fs::create_directories(st.out / "packings");
     fs::create_directories(st.out / "cases");
     st.cores = std::max(1u, std::thread::hardware_concurrency());
-    st.njobs = a.jobs > 0 ? a.jobs : std::min<int>(st.cores, st.jobs.size());
-    st.threads = std::max(1, st.cores / st.njobs);
     st.total = static_cast<int>(st.jobs.size());
-    build_packings(st);
-    run_jobs(st);
+    if (ranks.size > 1) {
+        // One job at a time per rank, with the rank's share of its machine's cores.
+        st.who = " [rank " + std::to_string(ranks.rank) + "]";
+        st.njobs = 1;
+        st.threads = std::max(1, st.cores / ranks.local_size);
+        omp_set_num_threads(st.threads);
+        run_distributed(st, ranks);
+        if (ranks.rank != 0) {
+            wait_for_rank0(ranks);
+            return {{"rank", ranks.rank}, {"ranks", ranks.size}};
+        }
+    } else {
+        st.njobs = a.jobs > 0 ? a.jobs : std::min<int>(st.cores, st.jobs.size());
+        st.threads = std::max(1, st.cores / st.njobs);
+        build_packings(st);
+        run_jobs(st);
+    }
 
     Report rep;
     rep.grain_strength = calibration_strength(st.jobs);
@@ -825,9 +924,10 @@ nlohmann::json run_study(const StudyArgs& a) {
     const json report = {{"cases", rep.table}, {"findings", rep.findings}, {"weibull", rep.weibull},
                          {"statistics", rep.statistics}, {"seeds", a.seeds},
                          {"grain_strength_Pa", rep.grain_strength}, {"runs", st.total}, {"failed", st.failed.load()},
-                         {"skipped", st.skipped.load()},
+                         {"skipped", st.skipped.load()}, {"ranks", ranks.size},
                          {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     std::ofstream(st.out / "results.json") << report.dump(2) << "\n";
+    wait_for_rank0(ranks);  // the report is written: the other ranks may finish
     return report;
 }
 

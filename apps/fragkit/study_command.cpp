@@ -1,4 +1,5 @@
-// fragkit study DIR -o REPORT/ [--jobs N] [--seeds K] [--json] (study.h).
+// fragkit study DIR -o REPORT/ [--jobs N] [--seeds K] [--json] (study.h), and under
+// `mpirun -n N` the same over N processes (ranks.h, docs/cluster.md).
 #include <cstdio>
 
 #include "commands.h"
@@ -11,6 +12,7 @@ namespace {
 void study_command(const study::StudyArgs& a) {
     try {
         const nlohmann::json report = study::run_study(a);
+        if (report.contains("rank")) return;  // another rank of an MPI study: rank 0 reports
         if (a.json) std::printf("%s\n", report.dump(2).c_str());
         else
             std::printf("study: %d runs (%d reused, %d failed); report %s/index.html\n", report["runs"].get<int>(),
