@@ -10,3 +10,6 @@ target_link_libraries(fragkit_bench_sync PRIVATE fragkit::solver fragkit_warning
 
 add_executable(fragkit_bench_motion motion_bench.cpp)
 target_link_libraries(fragkit_bench_motion PRIVATE fragkit::solver fragkit_warnings)
+
+add_executable(fragkit_bench_scale scale_bench.cpp)
+target_link_libraries(fragkit_bench_scale PRIVATE fragkit::solver fragkit::history fragkit_warnings)

@@ -4,12 +4,14 @@
 // the Brazilian calibration against its target, criteria, and a summary written from the
 // numbers.
 #include <omp.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -375,6 +377,16 @@ void run_jobs(Study& st) {
 // most, and confining walls keep a grain loaded longer after its peak.
 double expected_cost(const Job& j) {
     return j.spec.run.max_travel * static_cast<double>(j.spec.walls.size());
+}
+
+// A rank's OpenMP threads: OMP_NUM_THREADS where it is set (Slurm's --cpus-per-task), else its
+// share of the machine's cores among the ranks on it, and never more than the cores the
+// launcher bound it to.
+int rank_threads(int cores, int local_ranks) {
+    if (const char* v = std::getenv("OMP_NUM_THREADS"); v && std::atoi(v) > 0) return std::atoi(v);
+    cpu_set_t mask;
+    const int bound = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : cores;
+    return std::max(1, std::min(bound, cores / std::max(1, local_ranks)));
 }
 
 // The study over MPI ranks (docs/cluster.md): the packings, then the jobs, each handed out by
@@ -898,7 +910,7 @@ nlohmann::json run_study(const StudyArgs& a) {
         // One job at a time per rank, with the rank's share of its machine's cores.
         st.who = " [rank " + std::to_string(ranks.rank) + "]";
         st.njobs = 1;
-        st.threads = std::max(1, st.cores / ranks.local_size);
+        st.threads = rank_threads(st.cores, ranks.local_size);
         omp_set_num_threads(st.threads);
         run_distributed(st, ranks);
         if (ranks.rank != 0) {

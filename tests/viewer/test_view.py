@@ -9,6 +9,7 @@ import os
 import re
 import subprocess
 import tempfile
+from pathlib import Path
 
 import matplotlib.colors
 import matplotlib.image
@@ -112,3 +113,18 @@ def test_the_split_shows_at_the_end_and_not_at_the_start(page, tmp_path):
     assert ref["main_fragments"] >= 2
     assert hue_mask(start, TEAL).sum() > 0.05 * view_px and hue_mask(start, AMBER).sum() == 0
     assert hue_mask(end, TEAL).sum() > 0.02 * view_px and hue_mask(end, AMBER).sum() > 0.02 * view_px
+
+
+def test_an_imported_run_shows_without_a_load_curve(tmp_path):
+    """A YADE run (docs/interop.md) has no wall forces: the page says so and shows the rest."""
+    data = Path(__file__).resolve().parents[1] / "data" / "yade"
+    h5 = tmp_path / "yade.h5"
+    fragkit("import", "yade", str(data / "balls.txt"), str(data / "cracks_sample.txt"), "-o", str(h5),
+            "--interaction-factor", "1.001", "--contacts", "90,270")
+    fragkit("view", str(h5), "-o", str(tmp_path / "yade.html"))
+    s = status(tmp_path / "yade.html", "end")
+    assert s["ready"] and s["errors"] == [], s
+    ref = json.loads(fragkit("fragments", str(h5), "--at", "end", "--json"))
+    assert (s["pieces"], s["main"]) == (ref["fragments_total"], ref["main_fragments"])
+    summary = json.loads((data / "yade_summary.json").read_text())
+    assert s["broken"] == summary["broken_tensile"] + summary["broken_shear"]

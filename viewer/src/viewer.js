@@ -169,7 +169,18 @@ function makeCurve(svg, run, onPick) {
     return e;
   };
   const xs = run.seriesTravel, ys = run.seriesLoad;
-  const xmax = Math.max(1e-9, ...xs) * 1.05, ymax = Math.max(1e-9, ...ys) * 1.1;
+  if (!xs.length) {  // an import (docs/interop.md): no wall forces, no curve
+    svg.style.display = 'none';
+    const note = document.createElement('p');
+    note.textContent = `No load curve: this history (${run.d.source}) has no wall forces.`;
+    svg.after(note);
+    return () => ({ travel: NaN, load: NaN });
+  }
+  // (a loop, not Math.max(...xs): a long series would overflow the call's arguments)
+  let xmax = 1e-9, ymax = 1e-9;
+  for (let k = 0; k < xs.length; ++k) { xmax = Math.max(xmax, xs[k]); ymax = Math.max(ymax, ys[k]); }
+  xmax *= 1.05;
+  ymax *= 1.1;
   const px = (v) => L + (W - L - R) * (v / xmax), py = (v) => H - B - (H - T - B) * (v / ymax);
   const nice = (max) => {
     const raw = max / 5, p = Math.pow(10, Math.floor(Math.log10(raw)));
@@ -203,7 +214,6 @@ function makeCurve(svg, run, onPick) {
     onPick(run.seriesTime[k]);
   });
   return (t) => {
-    if (!xs.length) return { travel: NaN, load: NaN };
     const k = Math.min(xs.length - 1, Math.max(0, upperBound(run.seriesTime, t) - 1));
     const k2 = Math.min(k + 1, xs.length - 1);
     const span = run.seriesTime[k2] - run.seriesTime[k];
@@ -384,8 +394,9 @@ function main() {
       mesh.position.set(p[0] + o * n[0], p[1] + o * n[1], centre.z);
     });
     const c = curveAt(t);
-    $('readout').textContent = `t = ${(t * 1000).toFixed(2)} ms   travel ${c.travel.toFixed(3)} mm   ` +
-      `load ${c.load.toFixed(3)} kN   broken bonds ${fr.broken} of ${run.m}`;
+    $('readout').textContent = `t = ${(t * 1000).toFixed(2)} ms   ` +
+      (Number.isFinite(c.travel) ? `travel ${c.travel.toFixed(3)} mm   load ${c.load.toFixed(3)} kN   ` : '') +
+      `broken bonds ${fr.broken} of ${run.m}`;
     fragmentTable(fr);
     slider.value = Math.round((t - run.t0) / Math.max(1e-30, run.t1 - run.t0) * ticks);
     renderer.render(scene, camera);
