@@ -64,6 +64,19 @@ Instant at_time(const History& h, double t, const std::string& label) {
     return in;
 }
 
+// The top wall's travel and load at t, linear between the series rows around it.
+std::pair<double, double> load_at(const History& h, double t) {
+    const auto& s = h.series;
+    if (s.empty()) return {0, 0};
+    const auto it = std::upper_bound(s.begin(), s.end(), t, [](double v, const SeriesRow& r) { return v < r.time; });
+    if (it == s.begin()) return {s.front().travel[h.top_wall], s.front().force[h.top_wall]};
+    if (it == s.end()) return {s.back().travel[h.top_wall], s.back().force[h.top_wall]};
+    const SeriesRow &a = *(it - 1), &b = *it;
+    const double w = b.time > a.time ? (t - a.time) / (b.time - a.time) : 0;
+    return {a.travel[h.top_wall] + w * (b.travel[h.top_wall] - a.travel[h.top_wall]),
+            a.force[h.top_wall] + w * (b.force[h.top_wall] - a.force[h.top_wall])};
+}
+
 }  // namespace
 
 Instant resolve_instant(const History& h, const std::string& spec) {
@@ -126,6 +139,50 @@ Instant resolve_instant(const History& h, const std::string& spec) {
         fail("outside the run, which spans " + std::to_string(t0) + " to " + std::to_string(t1) +
              " s");
     return at_time(h, t, spec);
+}
+
+std::vector<const Snapshot*> position_timeline(const History& h) {
+    std::vector<const Snapshot*> f;
+    for (const Snapshot& s : h.snapshots)
+        if (s.x.cols() == h.balls()) f.push_back(&s);
+    std::stable_sort(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step < b->step; });
+    f.erase(std::unique(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step == b->step; }),
+            f.end());
+    if (f.empty()) throw HistoryError(h.path + ": the history has no snapshot of the balls' positions");
+    return f;
+}
+
+Instant interpolated_instant(const History& h, double t, Snapshot& storage) {
+    const std::vector<const Snapshot*> f = position_timeline(h);
+    std::size_t k = 0;
+    while (k + 1 < f.size() && f[k + 1]->time <= t) ++k;
+    const Snapshot& a = *f[k];
+    const Snapshot& b = k + 1 < f.size() ? *f[k + 1] : a;
+    const double w = b.time > a.time ? std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0) : 0;
+    // Positions and walls only: contacts and intact flags are the snapshots' own, not t's.
+    storage = Snapshot{};
+    storage.label.append("interpolated");
+    storage.step = a.step;
+    storage.time = t;
+    storage.x = a.x + w * (b.x - a.x);
+    storage.wall_points = a.wall_points.cols() == b.wall_points.cols() ? Eigen::Matrix3Xd(a.wall_points + w * (b.wall_points - a.wall_points))
+                                                                        : a.wall_points;
+    const auto [travel, load] = load_at(h, t);
+    storage.travel = travel;
+    storage.load = load;
+    Instant in;
+    char label[48];
+    std::snprintf(label, sizeof label, "t=%.6g", t);
+    in.label = label;
+    in.time = t;
+    in.step = a.step;
+    in.travel = travel;
+    in.load = load;
+    in.positions = &storage;
+    in.intact.assign(h.bonds(), 1);
+    for (const BondBreakEvent& e : h.events)
+        if (e.time <= t) in.intact[e.bond] = 0;
+    return in;
 }
 
 }  // namespace fragkit

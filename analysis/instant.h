@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "solver/history/history.h"
 
@@ -28,6 +29,16 @@ struct Instant {
 /// those whose break event came before it, and positions come from the nearest snapshot.
 /// Throws HistoryError for an instant the run does not have.
 Instant resolve_instant(const History& h, const std::string& spec);
+
+/// The snapshots that hold every ball's position, in time order, one per step (the peak or
+/// separated snapshot can fall on an interval snapshot's step); throws HistoryError if none.
+std::vector<const Snapshot*> position_timeline(const History& h);
+
+/// An instant at any time t, for films and viewers: bonds broken by t from the events (as for
+/// a time above), positions and wall points linear between the snapshots around t (held
+/// before the first and after the last). `storage` receives the interpolated snapshot the
+/// instant points at.
+Instant interpolated_instant(const History& h, double t, Snapshot& storage);
 
 /// The specimen as installed (History::x0): the centre of its ball centres, the radius of its
 /// bounding cylinder about the z axis through that centre (ball radii included), the z extent

@@ -26,11 +26,6 @@ struct FilmOptions {
 /// spread as FilmOptions::pace says.
 std::vector<double> film_times(const History& h, int frames, const std::string& pace = "time");
 
-/// An instant at any time: bonds broken by then from the events, positions and wall points
-/// interpolated linearly between the snapshots around it (held before the first and after the
-/// last). `storage` receives the interpolated snapshot the instant points at.
-Instant interpolated_instant(const History& h, double t, Snapshot& storage);
-
 /// Render every frame in order and hand each to `frame` (index, count, image).
 void render_film(const History& h, const FilmOptions& o,
                  const std::function<void(int, int, const Image&)>& frame);

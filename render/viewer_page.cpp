@@ -39,26 +39,13 @@ std::string blob(const std::vector<T>& v) {
     return base64(v.data(), v.size() * sizeof(T));
 }
 
-// The instants the positions come from: the snapshots in time order, one per step (the peak
-// or separated snapshot can fall on an interval snapshot's step).
-std::vector<const Snapshot*> frames_of(const History& h) {
-    std::vector<const Snapshot*> f;
-    for (const Snapshot& s : h.snapshots)
-        if (s.x.cols() == h.balls()) f.push_back(&s);
-    std::stable_sort(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step < b->step; });
-    f.erase(std::unique(f.begin(), f.end(), [](const Snapshot* a, const Snapshot* b) { return a->step == b->step; }),
-            f.end());
-    return f;
-}
-
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
 std::string viewer_page(const History& h, ViewerPageInfo* info) {
     const int n = h.balls(), m = h.bonds(), top = h.top_wall;
-    const std::vector<const Snapshot*> frames = frames_of(h);
-    if (frames.empty()) throw std::runtime_error(h.path + ": the history has no snapshot of the balls to show");
+    const std::vector<const Snapshot*> frames = position_timeline(h);
 
     nlohmann::json d;
     d["format"] = 1;

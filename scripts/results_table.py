@@ -8,6 +8,8 @@
     results_table.py modes TEST_OUTPUT [--into FILE --marker NAME]   (scripts/modes-table.sh)
     results_table.py perf bench/results/figures.csv [--into FILE --marker NAME]
     results_table.py seeds REPORT/results.json [--into FILE --marker NAME]   (a study with --seeds K)
+    results_table.py cluster bench/results/cluster.csv [--into FILE --marker NAME]   (bench/cluster.sh)
+    results_table.py scale bench/results/scale.csv [--into FILE --marker NAME]   (bench/scale.sh)
 
 With --into, the table replaces what lies between the lines `<!-- NAME:begin -->` and
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
@@ -180,9 +182,47 @@ def seeds_table(results):
     return "\n".join(out)
 
 
+def cluster_table(timings):
+    """The latest timing of each configuration of bench/cluster.sh, with its ratio to the
+    one-process run of the same commit."""
+    with open(timings, newline="") as f:
+        rows = list(csv.DictReader(f))
+    latest = {}
+    for r in rows:
+        latest[r["configuration"]] = r
+    one = latest.get("one process, --jobs 2")
+    out = ["| configuration | runs | wall time (s) | / one process | measured |", "|---|---|---|---|---|"]
+    for r in latest.values():
+        ratio = f"{float(r['wall_s']) / float(one['wall_s']):.2f}" if one and one["commit"] == r["commit"] else "-"
+        out.append(f"| `{r['configuration']}` | {r['runs']} | {r['wall_s']} | {ratio} | {r['date']}, {r['commit']} |")
+    return "\n".join(out)
+
+
+def scale_table(figures):
+    """The latest figures of each grain size of bench/scale.sh, and each size's cost per
+    ball-step against the smallest's."""
+    with open(figures, newline="") as f:
+        rows = list(csv.DictReader(f))
+    latest = {}
+    for r in rows:
+        latest[int(r["balls"])] = r
+    sizes = sorted(latest)
+    base = float(latest[sizes[0]]["ball_steps_per_s_per_core_1t"]) if sizes else 1
+    out = ["| balls | bonds | packing (s) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | 2 threads (per core) | history per snapshot (MB) | writing one (s) | measured |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for n in sizes:
+        r = latest[n]
+        rate = float(r["ball_steps_per_s_per_core_1t"])
+        out.append(f"| {n:,} | {int(r['bonds']):,} | {float(r['packing_s']):.1f} | {float(r['peak_rss_bytes_per_ball']):.0f} | "
+                   f"{rate / 1e6:.2f} M | {base / rate:.2f} | {float(r['bond_steps_per_s_per_core_1t']) / 1e6:.2f} M | "
+                   f"{float(r['bond_steps_per_s_per_core_2t']) / 1e6:.2f} M | {float(r['history_bytes_per_snapshot']) / 1e6:.2f} | "
+                   f"{float(r['snapshot_write_s']):.3f} | {r['date']}, {r['commit']} |")
+    return "\n".join(out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf", "seeds"])
+    ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf", "seeds", "cluster", "scale"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
     ap.add_argument("--into")
@@ -194,7 +234,9 @@ def main():
              "criteria": lambda: criteria_table(a.source),
              "modes": lambda: modes_table(a.source),
              "perf": lambda: perf_table(a.source),
-             "seeds": lambda: seeds_table(a.source)}[a.kind]()
+             "seeds": lambda: seeds_table(a.source),
+             "cluster": lambda: cluster_table(a.source),
+             "scale": lambda: scale_table(a.source)}[a.kind]()
     if not a.into:
         print(table)
         return

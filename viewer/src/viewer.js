@@ -81,41 +81,31 @@ class Run {
     return this.seriesTime.length ? Math.max(last, this.seriesTime[this.seriesTime.length - 1]) : last;
   }
 
-  // Positions at t: linear between the snapshots around it (held at the first and last).
+  // The snapshots around t and the weight of the later one: positions are linear between
+  // them, held at the first and the last.
+  bracket(t) {
+    const F = this.frameTime.length;
+    const k = Math.max(0, upperBound(this.frameTime, t) - 1);
+    if (k >= F - 1) return { k: F - 1, k2: F - 1, w: 0 };
+    const span = this.frameTime[k + 1] - this.frameTime[k];
+    return { k, k2: k + 1, w: span > 0 ? Math.min(1, Math.max(0, (t - this.frameTime[k]) / span)) : 0 };
+  }
+
   positionsAt(t) {
-    const F = this.frameTime.length, n3 = 3 * this.n, lo = this.d.quant.lo, s = this.d.quant.scale;
-    let k = Math.max(0, upperBound(this.frameTime, t) - 1);
-    let w = 0;
-    if (k < F - 1) {
-      const span = this.frameTime[k + 1] - this.frameTime[k];
-      w = span > 0 ? Math.min(1, Math.max(0, (t - this.frameTime[k]) / span)) : 0;
-    } else {
-      k = F - 1;
-    }
-    const a = this.q.subarray(k * n3, (k + 1) * n3);
-    const b = k < F - 1 ? this.q.subarray((k + 1) * n3, (k + 2) * n3) : a;
+    const n3 = 3 * this.n, lo = this.d.quant.lo, s = this.d.quant.scale;
+    const { k, k2, w } = this.bracket(t);
+    const a = this.q.subarray(k * n3, (k + 1) * n3), b = this.q.subarray(k2 * n3, (k2 + 1) * n3);
     for (let i = 0; i < n3; ++i) {
       const c = i % 3;
       this.x[i] = lo[c] + s[c] * (a[i] + w * (b[i] - a[i]));
     }
-    this.frame = k;
-    this.frameWeight = w;
     return this.x;
   }
 
-  wallPointAt(w, t) {
-    const F = this.frameTime.length, W = this.d.walls.length;
-    let k = Math.max(0, upperBound(this.frameTime, t) - 1);
-    let f = 0;
-    if (k < F - 1) {
-      const span = this.frameTime[k + 1] - this.frameTime[k];
-      f = span > 0 ? Math.min(1, Math.max(0, (t - this.frameTime[k]) / span)) : 0;
-    } else {
-      k = F - 1;
-    }
-    const at = (kk, c) => this.wallPoints[(kk * W + w) * 3 + c];
-    const k2 = Math.min(k + 1, F - 1);
-    return [0, 1, 2].map((c) => at(k, c) + f * (at(k2, c) - at(k, c)));
+  wallPointAt(wall, t) {
+    const W = this.d.walls.length, { k, k2, w } = this.bracket(t);
+    const at = (kk, c) => this.wallPoints[(kk * W + wall) * 3 + c];
+    return [0, 1, 2].map((c) => at(k, c) + w * (at(k2, c) - at(k, c)));
   }
 
   // Bonds broken by t: the events with time <= t (analysis/instant.cpp).
