@@ -243,7 +243,10 @@ function main() {
   scene.background = new THREE.Color(0xffffff);
   const g = d.grain, R = g.radius;
   const centre = new THREE.Vector3(...g.centre);
-  const camera = new THREE.PerspectiveCamera(22, 1, R * 0.05, R * 100);
+  // A parallel projection, as fragkit render draws: debris thrown toward the viewer does not
+  // loom, and sizes read the same across the grain. 1.45 R each side of the centre.
+  const halfView = 1.45 * R;
+  const camera = new THREE.OrthographicCamera(-halfView, halfView, halfView, -halfView, R * 0.01, R * 200);
   camera.up.set(0, 1, 0);
   scene.add(new THREE.AmbientLight(0xffffff, 1.4));
   const light = new THREE.DirectionalLight(0xffffff, 1.8);
@@ -254,12 +257,15 @@ function main() {
   controls.target.copy(centre);
 
   const setView = (name) => {
-    const dist = R * 8;
+    const dist = R * 20;
     const dir = name === 'oblique' ? new THREE.Vector3(0.55, -0.75, 0.65).normalize() : new THREE.Vector3(0, 0, 1);
     camera.position.copy(centre).addScaledVector(dir, dist);
     camera.up.set(0, name === 'oblique' ? 0 : 1, name === 'oblique' ? 1 : 0);
     controls.target.copy(centre);
     camera.lookAt(centre);
+    // From the side the grain's height shows too: frame it whole.
+    camera.zoom = name === 'oblique' ? 0.7 : 1;
+    camera.updateProjectionMatrix();
     controls.update();
   };
 
@@ -397,7 +403,11 @@ function main() {
   function resize() {
     const box = canvas.parentElement.getBoundingClientRect();
     renderer.setSize(box.width, box.height, false);
-    camera.aspect = box.width / Math.max(1, box.height);
+    const aspect = box.width / Math.max(1, box.height);
+    camera.left = -halfView * Math.max(1, aspect);
+    camera.right = halfView * Math.max(1, aspect);
+    camera.top = halfView * Math.max(1, 1 / aspect);
+    camera.bottom = -halfView * Math.max(1, 1 / aspect);
     camera.updateProjectionMatrix();
   }
 
