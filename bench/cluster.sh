@@ -24,7 +24,7 @@ time_it() {  # NAME COMMAND...
   wall=$(( (t1 - t0) / 1000000 ))e-3
   runs=$(/usr/bin/python3 -c "import json; print(json.load(open('$T/report/results.json'))['runs'])")
   printf '%-28s %3d runs  %7.1f s\n' "$name" "$runs" "$wall"
-  echo "$(date +%F),$commit,\"$machine\",$name,$runs,$(printf %.1f "$wall"),\"$*\"" | sed "s|$T|OUT|g" >> "$csv"
+  echo "$(date +%F),$commit,\"$machine\",\"$name\",$runs,$(printf %.1f "$wall"),\"$*\"" | sed "s|$T|OUT|g" >> "$csv"
   rm -rf "$T/report"
 }
 time_it "one process, --jobs 2" "$F" study bench/cluster -o "$T/report" --seeds "$SEEDS" --jobs 2

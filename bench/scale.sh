@@ -13,13 +13,13 @@ sizes=("$@")
 commit=$(git rev-parse --short HEAD)
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | awk '{print $1, $2}')"
 csv=bench/results/scale.csv
-cols="balls bonds diameter_mm packing_s packing_cached bonding_s peak_rss_bytes_per_ball ball_steps_per_s_per_core_1t ball_steps_per_s_per_core_2t bond_steps_per_s_per_core_1t bond_steps_per_s_per_core_2t history_bytes_per_snapshot snapshot_write_s history_bytes_specimen"
+cols="balls bonds diameter_mm packing_s packing_cycles packing_cached bonding_s peak_rss_bytes_per_ball ball_steps_per_s_per_core_1t ball_steps_per_s_per_core_2t bond_steps_per_s_per_core_1t bond_steps_per_s_per_core_2t history_bytes_per_snapshot snapshot_write_s history_bytes_specimen"
 [ -s "$csv" ] || echo "date,commit,machine,$(echo $cols | tr ' ' ','),command" > "$csv"
 for d in "${sizes[@]}"; do
   D=$(awk "BEGIN{print $d/1000}")
-  # Fewer steps for the larger grains: each run of steps takes seconds either way.
-  steps=$(awk "BEGIN{s=int(2e8/($d*$d*$d)); print (s<20?20:(s>400?400:s))}")
-  cmd="$B --diameter $D --steps $steps --cache build/scale-packings"
+  # Steps for about 1.5 s a timing at the reference grain's rate (7200 balls at 60 mm).
+  steps=$(awk "BEGIN{s=int(4000*216000/($d*$d*$d)); print (s<20?20:s)}")
+  cmd="$B --diameter $D --steps $steps --repeats 3 --cache build/scale-packings"
   echo "fragkit scale: $cmd" >&2
   line=$($cmd)
   echo "$line"

@@ -4,7 +4,7 @@
 // the history's size and write time per snapshot. One size per process, so that the peak
 // memory is that size's alone; bench/scale.sh runs the sizes and records them.
 //
-//   fragkit_bench_scale --diameter D_m [--steps N] [--cache DIR]
+//   fragkit_bench_scale --diameter D_m [--steps N] [--repeats K] [--cache DIR]
 //
 // --cache DIR keeps each packing in DIR (with the seconds it took in its header) and reuses it
 // on the next run, so that a rerun times the step without packing a million balls again.
@@ -46,6 +46,7 @@ struct Packed {
     std::vector<Vec3> centres;
     std::vector<double> radii;
     double seconds = 0;
+    long cycles = 0;  ///< calm and servo cycles it took (0 when read from the cache)
     bool cached = false;
 };
 
@@ -59,7 +60,7 @@ Packed pack(const PackingParams& p, const std::string& cache) {
         std::ifstream f(file);
         std::string first;
         std::getline(f, first);  // "# packed in S s"
-        std::sscanf(first.c_str(), "# packed in %lf", &out.seconds);
+        std::sscanf(first.c_str(), "# packed in %lf s, %ld cycles", &out.seconds, &out.cycles);
         BallList b = read_ball_list(file.string());
         out.centres = std::move(b.centres);
         out.radii = std::move(b.radii);
@@ -70,10 +71,11 @@ Packed pack(const PackingParams& p, const std::string& cache) {
     out.centres = k.centres;
     out.radii = k.radii;
     out.seconds = k.report.seconds;
+    out.cycles = k.report.cycles;
     if (!cache.empty()) {
         fs::create_directories(cache);
-        char header[64];
-        std::snprintf(header, sizeof header, "packed in %.1f s", out.seconds);
+        char header[96];
+        std::snprintf(header, sizeof header, "packed in %.1f s, %ld cycles", out.seconds, out.cycles);
         write_ball_list(file.string(), BallList{out.centres, out.radii}, header);
     }
     return out;
@@ -84,13 +86,15 @@ Packed pack(const PackingParams& p, const std::string& cache) {
 int main(int argc, char** argv) {
     double diameter = 0.06;
     long steps = 200;
+    int repeats = 3;
     std::string cache;
     for (int a = 1; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--diameter") && a + 1 < argc) diameter = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
         else if (!std::strcmp(argv[a], "--cache") && a + 1 < argc) cache = argv[++a];
+        else if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) repeats = std::max(1, std::stoi(argv[++a]));
         else {
-            std::fprintf(stderr, "usage: %s --diameter D_m [--steps N] [--cache DIR]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s --diameter D_m [--steps N] [--repeats K] [--cache DIR]\n", argv[0]);
             return 2;
         }
     }
@@ -109,16 +113,25 @@ int main(int argc, char** argv) {
     hi.name = "top", hi.point = Vec3(0, top, 0), hi.normal = Vec3(0, -1, 0), hi.velocity = Vec3(0, -0.01, 0);
     Simulation sim(balls, std::move(bonds), {lo, hi}, Material{}, SolverParams{});
 
-    // The step at 1 and 2 threads, after a warm-up; per core = the rate / threads.
+    // The step at 1 and 2 threads, taking turns round by round after a warm-up (the first
+    // steps build the neighbour lists and touch every page); the median round of each; per
+    // core = the rate / threads.
+    omp_set_num_threads(2);
+    sim.advance(std::max(20L, steps / 2));
+    std::vector<double> secs[2];
+    for (int round = 0; round < repeats; ++round)
+        for (int threads : {1, 2}) {
+            omp_set_num_threads(threads);
+            const auto t0 = Clock::now();
+            sim.advance(steps);
+            secs[threads - 1].push_back(seconds_since(t0));
+        }
     double ball_rate[2], bond_rate[2];
-    for (int threads : {1, 2}) {
-        omp_set_num_threads(threads);
-        sim.advance(std::max(10L, steps / 5));
-        const auto t0 = Clock::now();
-        sim.advance(steps);
-        const double s = seconds_since(t0);
-        ball_rate[threads - 1] = static_cast<double>(nb) * steps / s / threads;
-        bond_rate[threads - 1] = static_cast<double>(nbond) * steps / s / threads;
+    for (int t = 0; t < 2; ++t) {
+        std::sort(secs[t].begin(), secs[t].end());
+        const double s = secs[t][secs[t].size() / 2];
+        ball_rate[t] = static_cast<double>(nb) * steps / s / (t + 1);
+        bond_rate[t] = static_cast<double>(nbond) * steps / s / (t + 1);
     }
 
     // The history: the specimen, then one and two snapshots of positions, intact flags and
@@ -148,11 +161,11 @@ int main(int argc, char** argv) {
         size[n == 1 ? 0 : 1] = static_cast<double>(fs::file_size(file));
     }
     fs::remove(file);
-    std::printf("balls=%d bonds=%d diameter_mm=%.0f packing_s=%.1f packing_cached=%d bonding_s=%.2f "
+    std::printf("balls=%d bonds=%d diameter_mm=%.0f packing_s=%.1f packing_cycles=%ld packing_cached=%d bonding_s=%.2f "
                 "peak_rss_bytes_per_ball=%.0f ball_steps_per_s_per_core_1t=%.4g ball_steps_per_s_per_core_2t=%.4g "
                 "bond_steps_per_s_per_core_1t=%.4g bond_steps_per_s_per_core_2t=%.4g "
                 "history_bytes_per_snapshot=%.0f snapshot_write_s=%.3f history_bytes_specimen=%.0f\n",
-                nb, nbond, diameter * 1e3, k.seconds, k.cached ? 1 : 0, bond_seconds, peak_rss_bytes() / nb,
+                nb, nbond, diameter * 1e3, k.seconds, k.cycles, k.cached ? 1 : 0, bond_seconds, peak_rss_bytes() / nb,
                 ball_rate[0], ball_rate[1], bond_rate[0], bond_rate[1], (size[1] - size[0]) / (kMore - 1),
                 (write_s[1] - write_s[0]) / (kMore - 1), size[0] - (size[1] - size[0]) / (kMore - 1));
     return 0;
