@@ -4,7 +4,12 @@
 // the history's size and write time per snapshot. One size per process, so that the peak
 // memory is that size's alone; bench/scale.sh runs the sizes and records them.
 //
-//   fragkit_bench_scale --diameter D_m [--steps N] [--repeats K] [--cache DIR]
+//   fragkit_bench_scale --diameter D_m [--steps N] [--repeats K] [--cache DIR] [--lattice]
+//
+// --lattice fills the cylinder with a face-centred cubic lattice of the same balls (bonded
+// neighbours 1 um apart) instead of packing it: no packing time, and a denser bond network (12
+// neighbours a ball against about 5), but the step's growth with size without an hour of
+// packing for a million balls.
 //
 // --cache DIR keeps each packing in DIR (with the seconds it took in its header) and reuses it
 // on the next run, so that a rerun times the step without packing a million balls again.
@@ -14,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -47,6 +53,7 @@ struct Packed {
     std::vector<double> radii;
     double seconds = 0;
     long cycles = 0;  ///< calm and servo cycles it took (0 when read from the cache)
+    int settled = -1; ///< packing_settled (-1: not known, read from the cache or a lattice)
     bool cached = false;
 };
 
@@ -72,6 +79,7 @@ Packed pack(const PackingParams& p, const std::string& cache) {
     out.radii = k.radii;
     out.seconds = k.report.seconds;
     out.cycles = k.report.cycles;
+    out.settled = packing_settled(k.report, p) ? 1 : 0;
     if (!cache.empty()) {
         fs::create_directories(cache);
         char header[96];
@@ -81,26 +89,49 @@ Packed pack(const PackingParams& p, const std::string& cache) {
     return out;
 }
 
+// The --lattice grain: FCC of radius r touching neighbours 1 um apart, inside the cylinder.
+Packed lattice(const PackingParams& p) {
+    Packed out;
+    const double r = p.ball_radius, a = (2 * r + 1e-6) * std::sqrt(2.0);
+    const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+    const int n = static_cast<int>(std::max(p.diameter, p.height) / a) + 2;
+    const double rc = p.diameter / 2 - r;
+    std::vector<Vec3> x;
+    for (int k = -n; k <= n; ++k)
+        for (int j = -n; j <= n; ++j)
+            for (int i = -n; i <= n; ++i)
+                for (const Vec3& b : basis) {
+                    const Vec3 q = a * (Vec3(i, j, k) + b);
+                    if (std::hypot(q.x(), q.y()) <= rc && std::abs(q.z()) <= p.height / 2 - r) x.push_back(q);
+                }
+    // Memory in the order every specimen has (neighbours together), as make_packing leaves it.
+    for (int k : spatial_order(x, 2 * r)) out.centres.push_back(x[k]);
+    out.radii.assign(out.centres.size(), r);
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     double diameter = 0.06;
     long steps = 200;
     int repeats = 3;
+    bool use_lattice = false;
     std::string cache;
     for (int a = 1; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--diameter") && a + 1 < argc) diameter = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--steps") && a + 1 < argc) steps = std::stol(argv[++a]);
         else if (!std::strcmp(argv[a], "--cache") && a + 1 < argc) cache = argv[++a];
         else if (!std::strcmp(argv[a], "--repeats") && a + 1 < argc) repeats = std::max(1, std::stoi(argv[++a]));
+        else if (!std::strcmp(argv[a], "--lattice")) use_lattice = true;
         else {
-            std::fprintf(stderr, "usage: %s --diameter D_m [--steps N] [--repeats K] [--cache DIR]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s --diameter D_m [--steps N] [--repeats K] [--cache DIR] [--lattice]\n", argv[0]);
             return 2;
         }
     }
     PackingParams p;
     p.diameter = p.height = diameter;
-    const Packed k = pack(p, cache);
+    const Packed k = use_lattice ? lattice(p) : pack(p, cache);
     const Particles balls = Particles::make(k.centres, k.radii, p.density);
     const auto tb = Clock::now();
     Bonds bonds = install_bonds(balls, 2e-6);
@@ -161,11 +192,11 @@ int main(int argc, char** argv) {
         size[n == 1 ? 0 : 1] = static_cast<double>(fs::file_size(file));
     }
     fs::remove(file);
-    std::printf("balls=%d bonds=%d diameter_mm=%.0f packing_s=%.1f packing_cycles=%ld packing_cached=%d bonding_s=%.2f "
+    std::printf("grain=%s balls=%d bonds=%d diameter_mm=%.0f packing_s=%.1f packing_cycles=%ld packing_settled=%d packing_cached=%d bonding_s=%.2f "
                 "peak_rss_bytes_per_ball=%.0f ball_steps_per_s_per_core_1t=%.4g ball_steps_per_s_per_core_2t=%.4g "
                 "bond_steps_per_s_per_core_1t=%.4g bond_steps_per_s_per_core_2t=%.4g "
                 "history_bytes_per_snapshot=%.0f snapshot_write_s=%.3f history_bytes_specimen=%.0f\n",
-                nb, nbond, diameter * 1e3, k.seconds, k.cycles, k.cached ? 1 : 0, bond_seconds, peak_rss_bytes() / nb,
+                use_lattice ? "lattice" : "packed", nb, nbond, diameter * 1e3, k.seconds, k.cycles, k.settled, k.cached ? 1 : 0, bond_seconds, peak_rss_bytes() / nb,
                 ball_rate[0], ball_rate[1], bond_rate[0], bond_rate[1], (size[1] - size[0]) / (kMore - 1),
                 (write_s[1] - write_s[0]) / (kMore - 1), size[0] - (size[1] - size[0]) / (kMore - 1));
     return 0;

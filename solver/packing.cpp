@@ -17,6 +17,11 @@ namespace {
 constexpr double kRunBytesFixed = 41e6;
 constexpr double kRunBytesPerBall = 1830;
 
+// The radius servo's band around the target mean overlap (make_packing, packing_settled).
+bool overlap_on_target(double mean, const PackingParams& p) {
+    return mean > 0.5 * p.target_overlap && mean < 1.2 * p.target_overlap;
+}
+
 std::vector<WallDef> vessel(const PackingParams& p) {
     std::vector<WallDef> walls;
     auto plane = [&](const char* name, const Vec3& point, const Vec3& normal) {
@@ -202,7 +207,7 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
                                     -2e-3, 2e-3);
         // Accept anything from half the target to 20% above it: at such low stress the packing
         // creeps for a long time before the last few per cent of overlap settle.
-        if (stats.mean > 0.5 * params.target_overlap && stats.mean < 1.2 * params.target_overlap) {
+        if (overlap_on_target(stats.mean, params)) {
             // At the target: done once the packing is also in equilibrium.
             if (sim.unbalanced_force_ratio() < params.max_unbalanced) break;
             continue;
@@ -227,6 +232,10 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     out.report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
+}
+
+bool packing_settled(const PackingReport& r, const PackingParams& p) {
+    return overlap_on_target(r.mean_overlap, p) && r.unbalanced_ratio < p.max_unbalanced;
 }
 
 }  // namespace fragkit

@@ -53,6 +53,12 @@ using PackingProgress = std::function<void(long, const char*, double)>;
 Packing make_packing(const PackingParams& params, const LinearContact::Params& contact,
                      const PackingProgress& progress = {});
 
+/// Whether make_packing stopped on its own criteria (the mean overlap of touching pairs within
+/// [0.5, 1.2] x target_overlap and the unbalanced force ratio under max_unbalanced) rather than
+/// at max_cycles. Large grains need more cycles to settle (bench/scale.sh: 57,600 balls reach
+/// the default 40,000), and a run says so when its packing did not.
+bool packing_settled(const PackingReport& report, const PackingParams& params);
+
 /// Grain volume of the vessel [m^3].
 double vessel_volume(const PackingParams& params);
 

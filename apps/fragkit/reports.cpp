@@ -183,6 +183,7 @@ json summary_json(const RunSummary& s, const std::string& history) {
                         {"travel_at_separation_m", s.separated ? json(s.travel_at_separation) : json()},
                         {"walls", walls},
                         {"packing", packing_json(s.packing)}};
+    j["packing"]["settled"] = s.packing_settled;
     if (!s.error.empty()) j["error"] = s.error;
     if (!s.message.empty()) j["message"] = s.message;
     return j;

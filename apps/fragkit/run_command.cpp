@@ -40,6 +40,10 @@ void print_summary(const RunSummary& s, const std::string& history) {
     std::printf("  peak load %.4g kN at %.4g mm of top-wall travel (stop: %s)\n",
                 s.peak_load / 1e3, s.travel_at_peak * 1e3, s.stop_reason.c_str());
     std::printf("  broken bonds: %d tensile, %d shear\n", s.broken_tensile, s.broken_shear);
+    if (!s.packing_settled)
+        std::printf("  packing NOT settled: it stopped at its limit of %ld cycles with mean overlap %.3g m "
+                    "and unbalanced ratio %.3g; raise [grain] packing_cycles (docs/case-format.md)\n",
+                    s.packing.cycles, s.packing.mean_overlap, s.packing.unbalanced_ratio);
     if (s.separated)
         std::printf("  the pieces came apart at %.4g mm of travel (snapshot \"separated\")\n",
                     s.travel_at_separation * 1e3);
@@ -297,6 +301,11 @@ void pack_command(const PackArgs& a) {
         write_ball_list(a.out, list, header, parse_axis(a.export_axis));
         nlohmann::json j = reports::packing_json(r);
         j["file"] = a.out;
+        j["settled"] = packing_settled(r, c.packing);
+        if (!j["settled"].get<bool>())
+            std::fprintf(stderr, "fragkit pack: the packing did NOT settle: it stopped at its limit of %ld cycles "
+                                 "with mean overlap %.3g m and unbalanced ratio %.3g; raise [grain] packing_cycles\n",
+                         r.cycles, r.mean_overlap, r.unbalanced_ratio);
         if (a.json) std::printf("%s\n", j.dump(2).c_str());
         else std::printf("%s\nwrote %s\n", header, a.out.c_str());
     } catch (const InputError& e) {

@@ -278,8 +278,9 @@ void build_packing(Study& st, const fs::path& file, const CaseSpec& c) {
         fs::rename(file.string() + ".tmp", file);
         fs::remove(file.string() + ".failed");
         std::lock_guard<std::mutex> lock(st.io);
-        std::fprintf(stderr, "fragkit study:%s packed %s (%d balls, %.1f s)\n", st.who.c_str(),
-                     file.filename().c_str(), p.report.balls, p.report.seconds);
+        std::fprintf(stderr, "fragkit study:%s packed %s (%d balls, %.1f s%s)\n", st.who.c_str(),
+                     file.filename().c_str(), p.report.balls, p.report.seconds,
+                     packing_settled(p.report, c.packing) ? "" : "; NOT settled: raise [grain] packing_cycles");
     } catch (const std::exception& e) {
         std::ofstream(file.string() + ".failed") << e.what() << "\n";
         throw;

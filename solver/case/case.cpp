@@ -222,6 +222,7 @@ void read_grain(Keys& k, CaseSpec& c) {
     p.porosity = k.number("porosity", p.porosity, 0.2, 0.9);
     p.seed = static_cast<std::uint64_t>(k.integer("seed", 1, 0, std::numeric_limits<long>::max()));
     p.target_overlap = k.number("target_overlap", p.target_overlap, 0, d / 10, true, " [m]");
+    p.max_cycles = static_cast<int>(k.integer("packing_cycles", p.max_cycles, 100, 100000000));
     c.packing_file = k.text("packing", "");
     if (!c.packing_file.empty()) {
         namespace fs = std::filesystem;

@@ -395,6 +395,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     Snapshot& peak_snapshot = st.peak_snapshot;
     std::uint32_t& settle_status = st.settle_status;
     sum.packing = st.packing;
+    sum.packing_settled = !c.packing_file.empty() || packing_settled(sum.packing, c.packing);
     Simulation& sim = *simp;
     History& hist = writer->history();
     sum.balls = sim.balls.size();

@@ -56,6 +56,9 @@ struct RunSummary {
     double dt = 0, wall_seconds = 0, mean_unbalanced_loading = 0, max_unbalanced_loading = 0;
     std::vector<WallSummary> walls;
     PackingReport packing;
+    /// False when the run packed its grain and the packing stopped at [grain] packing_cycles
+    /// before settling (packing_settled); a packing file counts as settled.
+    bool packing_settled = true;
     bool interrupted = false;
     std::string error;  ///< set when the solver stopped on a problem (stop_reason "error")
     std::string message;  ///< what an escape means and its remedy (stop_reason "escaped")

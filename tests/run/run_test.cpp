@@ -48,6 +48,27 @@ TEST(Packing, SameSeedSameBallsAndBonds) {
     }
 }
 
+TEST(Packing, OneStoppedAtItsCycleLimitIsNotSettledAndTheRunSaysSo) {
+    PackingParams p;
+    p.diameter = 0.02;
+    p.height = 0.012;
+    const Packing full = make_packing(p, LinearContact::Params{});
+    EXPECT_TRUE(packing_settled(full.report, p)) << full.report.cycles << " cycles";
+    EXPECT_LT(full.report.cycles, p.max_cycles);
+    p.max_cycles = 200;  // the calm has barely begun
+    const Packing cut = make_packing(p, LinearContact::Params{});
+    EXPECT_EQ(cut.report.cycles, 200);
+    EXPECT_FALSE(packing_settled(cut.report, p));
+    // The case key reaches the packing, and the run reports it.
+    std::string text = test::small_case_text(0.01);
+    text.insert(text.find("ball_diameter"), "packing_cycles = 200\n");
+    const CaseSpec c = parse_case(text, "cut.toml");
+    EXPECT_EQ(c.packing.max_cycles, 200);
+    RunOptions opt;
+    opt.history_path = temp_path("cut_packing.h5");
+    EXPECT_FALSE(run_case(c, opt).packing_settled);
+}
+
 RunSummary run_small(double speed, const std::string& name) {
     const CaseSpec c = parse_case(test::small_case_text(speed), name + ".toml");
     RunOptions opt;
