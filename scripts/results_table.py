@@ -199,24 +199,29 @@ def cluster_table(timings):
 
 
 def scale_table(figures):
-    """The latest figures of each grain size of bench/scale.sh, and each size's cost per
-    ball-step against the smallest's."""
+    """The latest figures of each grain (packed or lattice) and size of bench/scale.sh, with each
+    size's cost per ball-step against the smallest of its kind."""
     with open(figures, newline="") as f:
         rows = list(csv.DictReader(f))
     latest = {}
     for r in rows:
-        latest[int(r["balls"])] = r
-    sizes = sorted(latest)
-    base = float(latest[sizes[0]]["ball_steps_per_s_per_core_1t"]) if sizes else 1
-    out = ["| balls | bonds | packing (s) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | 2 threads (per core) | history per snapshot (MB) | writing one (s) | measured |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for n in sizes:
-        r = latest[n]
-        rate = float(r["ball_steps_per_s_per_core_1t"])
-        out.append(f"| {n:,} | {int(r['bonds']):,} | {float(r['packing_s']):.1f} | {float(r['peak_rss_bytes_per_ball']):.0f} | "
-                   f"{rate / 1e6:.2f} M | {base / rate:.2f} | {float(r['bond_steps_per_s_per_core_1t']) / 1e6:.2f} M | "
-                   f"{float(r['bond_steps_per_s_per_core_2t']) / 1e6:.2f} M | {float(r['history_bytes_per_snapshot']) / 1e6:.2f} | "
-                   f"{float(r['snapshot_write_s']):.3f} | {r['date']}, {r['commit']} |")
+        latest[(r["grain"], int(r["balls"]))] = r
+    out = ["| grain | balls | bonds | packing (s, cycles) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | ball-steps/s/core, 2 threads | history per snapshot (MB) | writing one (s) | measured |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for grain in ("packed", "lattice"):
+        sizes = sorted(n for g, n in latest if g == grain)
+        if not sizes:
+            continue
+        base = float(latest[(grain, sizes[0])]["ball_steps_per_s_per_core_1t"])
+        for n in sizes:
+            r = latest[(grain, n)]
+            rate = float(r["ball_steps_per_s_per_core_1t"])
+            settled = {"1": "", "0": ", not settled", "": ""}[r.get("packing_settled", "")]
+            packing = f"{float(r['packing_s']):.1f} s, {int(r['packing_cycles']):,}{settled}" if grain == "packed" else "-"
+            out.append(f"| {grain} | {n:,} | {int(r['bonds']):,} | {packing} | {float(r['peak_rss_bytes_per_ball']):.0f} | "
+                       f"{rate / 1e6:.2f} M | {base / rate:.2f} | {float(r['bond_steps_per_s_per_core_1t']) / 1e6:.1f} M | "
+                       f"{float(r['ball_steps_per_s_per_core_2t']) / 1e6:.2f} M | {float(r['history_bytes_per_snapshot']) / 1e6:.2f} | "
+                       f"{max(0.0, float(r['snapshot_write_s'])):.3f} | {r['date']}, {r['commit']} |")
     return "\n".join(out)
 
 
