@@ -406,8 +406,10 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     std::vector<double> planned = c.output.snapshot_travels;
     std::sort(planned.begin(), planned.end());
     auto last_flush = Clock::now(), last_progress = Clock::now();
+    double flush_seconds = 0;  // how long the last flush took
     // A flush writes the best peak so far too, so that a killed run still has one.
     auto flush = [&] {
+        const auto started = Clock::now();
         if (loop.have_peak) {
             hist.snapshots.push_back(peak_snapshot);
             writer->flush();
@@ -415,6 +417,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
         } else {
             writer->flush();
         }
+        flush_seconds = since(started);
         last_flush = Clock::now();
     };
     sum.stop_reason = "max_travel";
@@ -529,7 +532,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
             flush();
             write_checkpoint(opt.checkpoint_path, c, sum.packing, loop, peak_snapshot, sim);
             if (opt.on_checkpoint) opt.on_checkpoint(sim.step);
-        } else if (since(last_flush) >= opt.flush_every_seconds) {
+        } else if (since(last_flush) >= flush_wait(opt.flush_every_seconds, flush_seconds)) {
             flush();
         }
     }

@@ -23,11 +23,20 @@ struct RunProgress {
     double unbalanced = 0;
 };
 
+/// The wall time to wait between periodic flushes [s]: `every`, or 10 times what the last
+/// flush took if that is longer, so that rewriting a large history (a snapshot of a million
+/// balls is 27 MB, bench/README.md) takes at most about a tenth of the run.
+inline double flush_wait(double every, double last_flush_seconds) {
+    return every > 10 * last_flush_seconds ? every : 10 * last_flush_seconds;
+}
+
 struct RunOptions {
     std::string history_path;  ///< where the history goes
     std::function<void(const char*)> on_stage;            ///< "packing", "settling", ...
     std::function<void(const RunProgress&)> on_progress;  ///< about once a second
     const std::atomic<bool>* stop = nullptr;  ///< set from a signal handler to stop cleanly
+    /// The history is rewritten whole at each flush (history.h), at most this often, and no more
+    /// often than flush_wait allows for a history that takes long to write.
     double flush_every_seconds = 5.0;
     /// Where checkpoints go (every case output.checkpoint_every steps); empty = none.
     std::string checkpoint_path;

@@ -69,6 +69,13 @@ TEST(Packing, OneStoppedAtItsCycleLimitIsNotSettledAndTheRunSaysSo) {
     EXPECT_FALSE(run_case(c, opt).packing_settled);
 }
 
+TEST(Flush, ALargeHistoryIsRewrittenAtMostATenthOfTheTime) {
+    EXPECT_EQ(flush_wait(5.0, 0.05), 5.0);   // the reference grain: every 5 s
+    EXPECT_EQ(flush_wait(5.0, 0.5), 5.0);
+    EXPECT_EQ(flush_wait(5.0, 2.0), 20.0);   // a history that takes 2 s to write: every 20 s
+    EXPECT_LE(2.0 / (flush_wait(5.0, 2.0) + 2.0), 0.1);
+}
+
 RunSummary run_small(double speed, const std::string& name) {
     const CaseSpec c = parse_case(test::small_case_text(speed), name + ".toml");
     RunOptions opt;
