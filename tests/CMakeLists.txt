@@ -62,6 +62,7 @@ if(FRAGKIT_WITH_RENDER)
     list(GET t 1 file)
     add_test(NAME viewer.${name}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer/${file}.py)
-    set_tests_properties(viewer.${name} PROPERTIES ENVIRONMENT "FRAGKIT=$<TARGET_FILE:fragkit>")
+    set_tests_properties(viewer.${name} PROPERTIES ENVIRONMENT
+      "FRAGKIT=$<TARGET_FILE:fragkit>;VIEWER_NODE_MODULES=${CMAKE_BINARY_DIR}/viewer/node_modules")
   endforeach()
 endif()

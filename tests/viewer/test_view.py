@@ -128,3 +128,19 @@ def test_an_imported_run_shows_without_a_load_curve(tmp_path):
     assert (s["pieces"], s["main"]) == (ref["fragments_total"], ref["main_fragments"])
     summary = json.loads((data / "yade_summary.json").read_text())
     assert s["broken"] == summary["broken_tensile"] + summary["broken_shear"]
+
+
+def test_a_click_on_the_curve_the_arrow_keys_and_play_move_the_instant(page):
+    """Driven as a person drives it (tests/viewer/interact.js, playwright-core and Chromium)."""
+    d, h5, html, printed = page
+    env = dict(os.environ, NODE_PATH=os.environ["VIEWER_NODE_MODULES"])
+    out = subprocess.run(["node", str(Path(__file__).with_name("interact.js")), str(html)], env=env,
+                         check=True, capture_output=True, text=True, timeout=180).stdout
+    r = json.loads(out)
+    assert r["errors"] == [] and all(r[k]["errors"] == [] for k in ("start", "after_click", "after_play")), r
+    t0, t1 = r["start"]["time"], status(html, "end")["time"]
+    # The click on the peak marker moves the slider to the peak (to within a sample or two).
+    assert abs(r["after_click"]["time"] - r["peak_time"]) < 0.02 * (t1 - t0), r
+    assert r["after_arrow"]["time"] > r["after_click"]["time"]
+    assert r["after_play"]["time"] > r["after_arrow"]["time"]
+    assert r["start"]["broken"] == 0 <= r["after_click"]["broken"] <= r["after_arrow"]["broken"] <= r["after_play"]["broken"]

@@ -439,6 +439,7 @@ function main() {
     if (last) t = Math.min(run.t1, t + (now - last) / 10000 * (run.t1 - run.t0));
     last = now;
     draw();
+    writeStatus();
     if (t >= run.t1) { playing = false; play.textContent = 'play'; return; }
     requestAnimationFrame(tick);
   };
