@@ -170,18 +170,13 @@ Instant interpolated_instant(const History& h, double t, Snapshot& storage) {
     const auto [travel, load] = load_at(h, t);
     storage.travel = travel;
     storage.load = load;
-    Instant in;
     char label[48];
     std::snprintf(label, sizeof label, "t=%.6g", t);
-    in.label = label;
-    in.time = t;
+    Instant in = at_time(h, t, label);  // the intact flags from the events
     in.step = a.step;
     in.travel = travel;
     in.load = load;
     in.positions = &storage;
-    in.intact.assign(h.bonds(), 1);
-    for (const BondBreakEvent& e : h.events)
-        if (e.time <= t) in.intact[e.bond] = 0;
     return in;
 }
 

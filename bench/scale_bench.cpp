@@ -26,6 +26,7 @@
 #include <fstream>
 #include <string>
 
+#include "lattice.h"
 #include "solver/bonds.h"
 #include "solver/history/history.h"
 #include "solver/neighbors.h"
@@ -92,18 +93,8 @@ Packed pack(const PackingParams& p, const std::string& cache) {
 // The --lattice grain: FCC of radius r touching neighbours 1 um apart, inside the cylinder.
 Packed lattice(const PackingParams& p) {
     Packed out;
-    const double r = p.ball_radius, a = (2 * r + 1e-6) * std::sqrt(2.0);
-    const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
-    const int n = static_cast<int>(std::max(p.diameter, p.height) / a) + 2;
-    const double rc = p.diameter / 2 - r;
-    std::vector<Vec3> x;
-    for (int k = -n; k <= n; ++k)
-        for (int j = -n; j <= n; ++j)
-            for (int i = -n; i <= n; ++i)
-                for (const Vec3& b : basis) {
-                    const Vec3 q = a * (Vec3(i, j, k) + b);
-                    if (std::hypot(q.x(), q.y()) <= rc && std::abs(q.z()) <= p.height / 2 - r) x.push_back(q);
-                }
+    const double r = p.ball_radius;
+    const std::vector<Vec3> x = bench::fcc_cylinder_centres(p.diameter, p.height, r);
     // Memory in the order every specimen has (neighbours together), as make_packing leaves it.
     for (int k : spatial_order(x, 2 * r)) out.centres.push_back(x[k]);
     out.radii.assign(out.centres.size(), r);

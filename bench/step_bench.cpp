@@ -45,6 +45,7 @@
 #include "solver/simulation.h"
 #include "solver/spin_barrier.h"
 #include "cpus.h"
+#include "lattice.h"
 
 using namespace fragkit;
 
@@ -56,19 +57,7 @@ bool g_pair_sums = false;  // --pair-sums: SolverParams::reversed_sums off in ev
 // FCC lattice of 3 mm balls (bonded neighbours 1 um apart) inside a cylinder of diameter D and
 // height H, axis z.
 Particles fcc_cylinder(double diameter, double height) {
-    std::vector<Vec3> x;
-    const double a = (2 * kR + 1e-6) * std::sqrt(2.0);
-    const Vec3 basis[4] = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
-    const int n = static_cast<int>(std::max(diameter, height) / a) + 2;
-    const double rc = diameter / 2 - kR;
-    for (int k = -n; k <= n; ++k)
-        for (int j = -n; j <= n; ++j)
-            for (int i = -n; i <= n; ++i)
-                for (const Vec3& s : basis) {
-                    const Vec3 p = a * (Vec3(i, j, k) + s);
-                    if (std::hypot(p.x(), p.y()) <= rc && std::abs(p.z()) <= height / 2 - kR)
-                        x.push_back(p);
-                }
+    const std::vector<Vec3> x = bench::fcc_cylinder_centres(diameter, height, kR);
     return Particles::make(x, std::vector<double>(x.size(), kR), 2400.0);
 }
 

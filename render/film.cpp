@@ -1,10 +1,11 @@
 #include "render/film.h"
 
+#include <signal.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <memory>
 #include <stdexcept>
 
 #include "analysis/fragments.h"
@@ -12,11 +13,15 @@
 namespace fragkit {
 namespace {
 
+void put(Image& img, int x, int y, const std::array<int, 3>& c) {
+    if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
+    for (int k = 0; k < 3; ++k) img.rgb[3 * (static_cast<std::size_t>(y) * img.width + x) + k] = static_cast<std::uint8_t>(c[k]);
+}
+
 void fill_disc(Image& img, double cx, double cy, double r, const std::array<int, 3>& c) {
-    for (int y = std::max(0, static_cast<int>(cy - r)); y <= std::min(img.height - 1, static_cast<int>(cy + r)); ++y)
-        for (int x = std::max(0, static_cast<int>(cx - r)); x <= std::min(img.width - 1, static_cast<int>(cx + r)); ++x)
-            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
-                for (int k = 0; k < 3; ++k) img.rgb[3 * (static_cast<std::size_t>(y) * img.width + x) + k] = static_cast<std::uint8_t>(c[k]);
+    for (int y = static_cast<int>(cy - r); y <= static_cast<int>(cy + r); ++y)
+        for (int x = static_cast<int>(cx - r); x <= static_cast<int>(cx + r); ++x)
+            if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) put(img, x, y, c);
 }
 
 // The instant's mark on the chart: a vertical line at its travel and a dot on the curve.
@@ -28,13 +33,8 @@ void mark_instant(Image& chart, const ChartGeometry& g, double travel_mm, double
         return chart.height - 1 - (g.py_min + (v - g.y_min) / (g.y_max - g.y_min) * (g.py_max - g.py_min));
     };
     const double x = col(travel_mm);
-    const int top = static_cast<int>(row(g.y_max)), bottom = static_cast<int>(row(g.y_min));
-    for (int y = std::max(0, top); y <= std::min(chart.height - 1, bottom); ++y)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = static_cast<int>(std::lround(x)) + dx;
-            if (xx < 0 || xx >= chart.width) continue;
-            for (int k = 0; k < 3; ++k) chart.rgb[3 * (static_cast<std::size_t>(y) * chart.width + xx) + k] = static_cast<std::uint8_t>(kCursor[k]);
-        }
+    for (int y = static_cast<int>(row(g.y_max)); y <= static_cast<int>(row(g.y_min)); ++y)
+        for (int dx = -1; dx <= 1; ++dx) put(chart, static_cast<int>(std::lround(x)) + dx, y, kCursor);
     fill_disc(chart, x, row(load_kN), std::max(5.0, chart.height / 90.0), kCursor);
 }
 
@@ -155,6 +155,15 @@ void write_film(const History& h, const std::string& path, const FilmOptions& o,
         else cmd += c;
     }
     cmd.append("' 2>&1");
+    // An ffmpeg that dies early would kill this process with SIGPIPE at the next write: ignore it
+    // while writing, so that the failure is reported below instead.
+    struct sigaction ignore {}, saved{};
+    ignore.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &ignore, &saved);
+    struct RestoreSigpipe {
+        const struct sigaction& s;
+        ~RestoreSigpipe() { sigaction(SIGPIPE, &s, nullptr); }
+    } restore{saved};
     FILE* pipe = popen(cmd.c_str(), "w");
     if (!pipe) throw std::runtime_error("cannot start ffmpeg (install Debian's ffmpeg): " + cmd);
     bool ok = true;

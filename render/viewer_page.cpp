@@ -81,8 +81,7 @@ std::string viewer_page(const History& h, ViewerPageInfo* info) {
             const Vec3 p = s->wall_points.cols() > static_cast<long>(w) ? Vec3(s->wall_points.col(w)) : h.walls[w].point;
             for (int c = 0; c < 3; ++c) wall_points.push_back(static_cast<float>(p[c]));
         }
-        fr.push_back({{"time", s->time}, {"step", s->step}, {"label", s->label},
-                      {"travel_mm", 1e3 * s->travel}, {"load_kN", 1e-3 * s->load}});
+        fr.push_back({{"time", s->time}, {"label", s->label}});
     }
     d["frames"] = fr;
     d["quant"] = {{"lo", vec(lo)}, {"scale", vec(scale)}};

@@ -131,7 +131,7 @@ std::vector<TaskResult> distribute(const Ranks& r, const std::vector<int>& order
     return results;
 }
 
-void wait_for_rank0(const Ranks& r) {
+void wait_for_all(const Ranks& r) {
     if (!r.mpi || r.size == 1) return;
     MPI_Request req;
     MPI_Ibarrier(MPI_COMM_WORLD, &req);

@@ -30,7 +30,7 @@ enum class TaskResult : int { Done = 0, Failed = 1, Skipped = 2 };
 std::vector<TaskResult> distribute(const Ranks& r, const std::vector<int>& order,
                                    const std::function<TaskResult(int)>& run);
 
-/// The other ranks wait here (sleeping, not spinning) until rank 0 has written the report.
-void wait_for_rank0(const Ranks& r);
+/// Every rank waits here (sleeping, not spinning) until all have reached it.
+void wait_for_all(const Ranks& r);
 
 }  // namespace fragkit::study

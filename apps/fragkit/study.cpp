@@ -212,6 +212,7 @@ struct Study {
     int cores = 1, njobs = 1, threads = 1, total = 0;
     std::atomic<int> skipped{0}, failed{0};
     int done = 0;     ///< jobs finished by this process (under io)
+    int rank = -1;    ///< this process's MPI rank, -1 in a one-process study
     std::string who;  ///< " [rank R]" over MPI, else empty: whose progress line it is
     std::mutex io;    ///< one progress line at a time
 };
@@ -260,55 +261,62 @@ std::vector<Job> plan_study(const StudyArgs& a) {
 }
 
 // Packings: one per distinct set of packing parameters, built once and shared through
-// REPORT/packings/. Their file names, and the jobs that use each.
-std::map<std::string, std::vector<int>> packings_of(const Study& st) {
+// REPORT/packings/. Each to build, with the case it is built for; every job that packs its grain
+// is pointed at its file.
+struct PackingTask {
+    fs::path file;
+    CaseSpec spec;  ///< a case packed this way (before its packing_file was set)
+};
+
+std::vector<PackingTask> assign_packings(Study& st) {
     std::map<std::string, std::vector<int>> by_key;
     for (std::size_t k = 0; k < st.jobs.size(); ++k)
         if (st.jobs[k].spec.packing_file.empty()) by_key[packing_key(st.jobs[k].spec)].push_back(static_cast<int>(k));
-    return by_key;
+    std::vector<PackingTask> tasks;
+    for (const auto& [key, members] : by_key) {
+        tasks.push_back({st.out / "packings" / key, st.jobs[members.front()].spec});
+        for (int k : members) st.jobs[k].spec.packing_file = tasks.back().file.string();
+    }
+    return tasks;
 }
 
-// Build one packing unless its file exists. A failure leaves FILE.failed with the reason, for
-// the ranks waiting on the file (wait_for_packing).
-void build_packing(Study& st, const fs::path& file, const CaseSpec& c) {
-    if (fs::exists(file)) return;
+// Build one packing unless its file exists. A failure leaves FILE.failed with the reason, and
+// the jobs on it fail naming it (packing_failure); it is not thrown, so the other packings and
+// jobs go on.
+void build_packing(Study& st, const PackingTask& t) {
+    if (fs::exists(t.file)) return;
+    const std::string failed = t.file.string() + ".failed";
+    fs::remove(failed);  // a previous attempt's
     try {
-        const Packing p = make_packing(c.packing, c.material.contact);
-        write_ball_list(file.string() + ".tmp", BallList{p.centres, p.radii}, "fragkit study packing for " + c.name);
-        fs::rename(file.string() + ".tmp", file);
-        fs::remove(file.string() + ".failed");
+        const Packing p = make_packing(t.spec.packing, t.spec.material.contact);
+        write_ball_list(t.file.string() + ".tmp", BallList{p.centres, p.radii}, "fragkit study packing for " + t.spec.name);
+        fs::rename(t.file.string() + ".tmp", t.file);
         std::lock_guard<std::mutex> lock(st.io);
         std::fprintf(stderr, "fragkit study:%s packed %s (%d balls, %.1f s%s)\n", st.who.c_str(),
-                     file.filename().c_str(), p.report.balls, p.report.seconds,
-                     packing_settled(p.report, c.packing) ? "" : "; NOT settled: raise [grain] packing_cycles");
+                     t.file.filename().c_str(), p.report.balls, p.report.seconds,
+                     packing_settled(p.report, t.spec.packing) ? "" : "; NOT settled: raise [grain] packing_cycles");
     } catch (const std::exception& e) {
-        std::ofstream(file.string() + ".failed") << e.what() << "\n";
-        throw;
+        std::ofstream(failed) << e.what() << "\n";
+        std::lock_guard<std::mutex> lock(st.io);
+        std::fprintf(stderr, "fragkit study:%s packing %s failed: %s\n", st.who.c_str(), t.file.filename().c_str(),
+                     e.what());
     }
 }
 
-// Another rank is building the packing: wait for its file (or its failure).
-void wait_for_packing(const fs::path& file) {
-    while (!fs::exists(file)) {
-        if (fs::exists(file.string() + ".failed")) {
-            std::ifstream f(file.string() + ".failed");
-            std::string why;
-            std::getline(f, why);
-            throw std::runtime_error("its packing " + file.filename().string() + " failed: " + why);
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+// Why a study packing the job needs is missing, or empty if it is not (a case's own packing
+// file is the run's to read and report).
+std::string packing_failure(const std::string& file) {
+    if (file.empty() || fs::exists(file) || !fs::exists(file + ".failed")) return {};
+    std::ifstream f(file + ".failed");
+    std::string why;
+    std::getline(f, why);
+    return "its packing " + fs::path(file).filename().string() + " failed: " + why;
 }
 
 void build_packings(Study& st) {
-    const auto by_key = packings_of(st);
-    std::vector<std::string> keys;
-    for (const auto& [key, members] : by_key) keys.push_back(key);
-    parallel(static_cast<int>(keys.size()), st.njobs, st.threads, st.cores, [&](int k, const auto&) {
-        build_packing(st, st.out / "packings" / keys[k], st.jobs[by_key.at(keys[k]).front()].spec);
-    });
-    for (const auto& [key, members] : by_key)
-        for (int k : members) st.jobs[k].spec.packing_file = (st.out / "packings" / key).string();
+    const std::vector<PackingTask> tasks = assign_packings(st);
+    parallel(static_cast<int>(tasks.size()), st.njobs, st.threads, st.cores,
+             [&](int k, const auto&) { build_packing(st, tasks[k]); });
 }
 
 // The progress tag of a finished job (under io): "[3/14]" in one process; over MPI each rank
@@ -316,18 +324,15 @@ void build_packings(Study& st) {
 std::string progress_tag(Study& st) {
     ++st.done;
     char buf[96];
-    if (st.who.empty()) std::snprintf(buf, sizeof buf, "[%d/%d]", st.done, st.total);
-    else std::snprintf(buf, sizeof buf, "[%s: %d done here, %d in all]", st.who.c_str() + 2, st.done, st.total);
-    std::string tag = buf;
-    if (!st.who.empty()) tag.erase(tag.find(']'), 1);  // " [rank 1]" -> "rank 1"
-    return tag;
+    if (st.rank < 0) std::snprintf(buf, sizeof buf, "[%d/%d]", st.done, st.total);
+    else std::snprintf(buf, sizeof buf, "[rank %d: %d done here, %d in all]", st.rank, st.done, st.total);
+    return buf;
 }
 
 // Run job k; a finished one (its history reads whole) is skipped, so an interrupted study
 // resumes.
 TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
     Job& j = st.jobs[k];
-    j.dir = st.out / "cases" / j.spec.name;
     if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
         // Finished only if its history reads whole: a damaged file, or one of an older
         // format, is run again rather than reported as a result.
@@ -353,7 +358,7 @@ TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
     opt.history_path = (j.dir / "run.h5").string();
     opt.threads = threads_now;
     try {
-        if (!j.spec.packing_file.empty()) wait_for_packing(j.spec.packing_file);
+        if (const std::string why = packing_failure(j.spec.packing_file); !why.empty()) throw std::runtime_error(why);
         const RunSummary s = run_case(j.spec, opt);
         std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";
         std::lock_guard<std::mutex> lock(st.io);
@@ -391,27 +396,17 @@ int rank_threads(int cores, int local_ranks) {
 }
 
 // The study over MPI ranks (docs/cluster.md): the packings, then the jobs, each handed out by
-// rank 0 as ranks become free, the longest first. A job waits for its packing's file if another
-// rank is still building it. On rank 0 the skipped and failed counts are every rank's.
+// rank 0 as ranks become free, the longest first; between the two the ranks wait for every
+// packing. On rank 0 the skipped and failed counts are every rank's.
 void run_distributed(Study& st, const Ranks& ranks) {
-    const auto by_key = packings_of(st);
-    std::vector<std::string> keys;
-    for (const auto& [key, members] : by_key) keys.push_back(key);
-    for (const auto& [key, members] : by_key)
-        for (int k : members) st.jobs[k].spec.packing_file = (st.out / "packings" / key).string();
-    std::vector<int> order(keys.size());
+    const std::vector<PackingTask> tasks = assign_packings(st);
+    std::vector<int> order(tasks.size());
     std::iota(order.begin(), order.end(), 0);
     distribute(ranks, order, [&](int k) {
-        const fs::path file = st.out / "packings" / keys[k];
-        try {
-            CaseSpec c = st.jobs[by_key.at(keys[k]).front()].spec;
-            c.packing_file.clear();
-            build_packing(st, file, c);
-            return TaskResult::Done;
-        } catch (const std::exception&) {
-            return TaskResult::Failed;  // the jobs on it fail, naming the reason
-        }
+        build_packing(st, tasks[k]);
+        return fs::exists(tasks[k].file) ? TaskResult::Done : TaskResult::Failed;
     });
+    wait_for_all(ranks);  // every packing built, or its failure written, before any run reads it
     order.resize(st.jobs.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
@@ -419,7 +414,6 @@ void run_distributed(Study& st, const Ranks& ranks) {
     const int threads = st.threads;
     const std::vector<TaskResult> results =
         distribute(ranks, order, [&](int k) { return run_job(st, k, [threads] { return threads; }); });
-    for (std::size_t k = 0; k < st.jobs.size(); ++k) st.jobs[k].dir = st.out / "cases" / st.jobs[k].spec.name;
     if (ranks.rank == 0) {
         st.skipped = static_cast<int>(std::count(results.begin(), results.end(), TaskResult::Skipped));
         st.failed = static_cast<int>(std::count(results.begin(), results.end(), TaskResult::Failed));
@@ -903,19 +897,21 @@ nlohmann::json run_study(const StudyArgs& a) {
     const Ranks ranks = join_ranks();
     Study st(a);
     st.jobs = plan_study(a);
+    for (Job& j : st.jobs) j.dir = st.out / "cases" / j.spec.name;
     fs::create_directories(st.out / "packings");
     fs::create_directories(st.out / "cases");
     st.cores = std::max(1u, std::thread::hardware_concurrency());
     st.total = static_cast<int>(st.jobs.size());
     if (ranks.size > 1) {
         // One job at a time per rank, with the rank's share of its machine's cores.
+        st.rank = ranks.rank;
         st.who = " [rank " + std::to_string(ranks.rank) + "]";
         st.njobs = 1;
         st.threads = rank_threads(st.cores, ranks.local_size);
         omp_set_num_threads(st.threads);
         run_distributed(st, ranks);
         if (ranks.rank != 0) {
-            wait_for_rank0(ranks);
+            wait_for_all(ranks);  // until rank 0 has written the report
             return {{"rank", ranks.rank}, {"ranks", ranks.size}};
         }
     } else {
@@ -940,7 +936,7 @@ nlohmann::json run_study(const StudyArgs& a) {
                          {"skipped", st.skipped.load()}, {"ranks", ranks.size},
                          {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
     std::ofstream(st.out / "results.json") << report.dump(2) << "\n";
-    wait_for_rank0(ranks);  // the report is written: the other ranks may finish
+    wait_for_all(ranks);  // the report is written: the other ranks may finish
     return report;
 }
 
