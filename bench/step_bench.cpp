@@ -1,6 +1,6 @@
 // Whole-step throughput of the solver on a bonded specimen of 3 mm balls the size of the
 // reference grain, squeezed between two plates (issue 2's benchmark). Reports the median over
-// repeats of ball-steps and bond-steps per second at each thread count, and the stage split.
+// repeats of ball-steps and bond-steps per second at each thread count.
 // Each round also runs two one-thread copies at once, and then the specimen's two halves at
 // once, one thread each, sharing nothing: what the machine's two cores give this job with no
 // cost of splitting it (the halves with a two-thread run's working set on each core), which
@@ -8,11 +8,7 @@
 // ceilings fall below twice one thread's throughput, and so does any two-thread run's.
 //
 //   fragkit_bench_step [--steps N] [--repeats K] [--packing FILE | --fcc] [--per-core R]
-//                      [--pair-sums]
 //
-// --pair-sums runs every copy with SolverParams::reversed_sums off (each ball's loads summed
-// in pair order: more loads cross between the threads;
-// another state hash).
 // --per-core R instead times one thread on CPU 0, one thread on CPU 1 and two threads (one on
 // each; the first two CPUs the process may use), R rounds of 200 steps taking turns, each on
 // its own warm copy of the specimen: on a machine whose cores run at different speeds, it
@@ -22,10 +18,7 @@
 // share the caches, the memory and the host): the two one-thread copies, and the specimen's
 // two halves in ball order (each core's working set when two threads share one copy). They
 // show what the two cores give on this job with no cost of splitting it, and the two-thread
-// run is also given as a share of each. A third control runs the halves one step a call,
-// first each on its own and then meeting at a spin barrier after every step, as two threads
-// sharing one specimen meet: what meeting alone costs, with no line shared. Last, thread 0's
-// stages on CPU 0 in each setting.
+// run is also given as a share of each.
 //
 // By default the specimen is the shared reference packing (7200 balls of 3 mm, D = H = 60 mm,
 // 19348 bonds at the 2 um gap), which two other codes also ran; --fcc uses a lattice instead.
@@ -43,7 +36,6 @@
 #include "solver/neighbors.h"
 #include "solver/packing_io.h"
 #include "solver/simulation.h"
-#include "solver/spin_barrier.h"
 #include "cpus.h"
 #include "lattice.h"
 
@@ -52,7 +44,6 @@ using namespace fragkit;
 namespace {
 
 constexpr double kR = 1.5e-3;
-bool g_pair_sums = false;  // --pair-sums: SolverParams::reversed_sums off in every copy
 
 // FCC lattice of 3 mm balls (bonded neighbours 1 um apart) inside a cylinder of diameter D and
 // height H, axis z.
@@ -76,7 +67,6 @@ Simulation make_specimen(const Particles& balls, bool instability_check = true) 
     hi.velocity = Vec3(0, -0.01, 0);
     SolverParams sp;
     sp.detect_instability = instability_check;
-    if (g_pair_sums) sp.reversed_sums = false;  // else the solver's default
     return Simulation(balls, std::move(bonds), {lo, hi}, Material{}, sp);
 }
 
@@ -99,21 +89,14 @@ Simulation half_specimen(const Particles& balls, int lo, int hi) {
 // Two one-thread simulations at once (two copies, or two halves), each on its own thread,
 // with nothing shared: what two cores give together on this job when no step waits for the
 // other core (their shared caches, memory and the host still count). Each advances in short
-// bursts until the first to reach `steps` stops both, so both run loaded for the whole window;
-// each time a step is its own window's length over its steps. Pace::free takes one step a call
-// instead of ten. With Pace::lockstep each takes one step a call and the two meet at a spin
-// barrier after every step, `steps` steps each: they then wait for each other as two threads
-// sharing one specimen do, but share no lines, so against Pace::free this is what meeting alone
-// costs (each core's jitter from step to step, beyond the slower one's pace). `cpus`, where
+// bursts of ten steps until the first to reach `steps` stops both, so both run loaded for the
+// whole window; each time a step is its own window's length over its steps. `cpus`, where
 // given, pins the two to those CPUs (and the caller back to the first); else the system places
 // them, as it does the threads of the standard runs.
-enum class Pace { bursts, free, lockstep };
-std::pair<double, double> run_apart(Simulation& sim0, Simulation& sim1, long steps, Pace pace,
+std::pair<double, double> run_apart(Simulation& sim0, Simulation& sim1, long steps,
                                     const int* cpus = nullptr) {
     std::atomic<int> ready{0};
     std::atomic<bool> stop{false};
-    SpinBarrier meet;
-    meet.reset(2, true);
     double per_step[2];
     auto body = [&](int k) {
         Simulation& sim = k == 0 ? sim0 : sim1;
@@ -122,16 +105,10 @@ std::pair<double, double> run_apart(Simulation& sim0, Simulation& sim1, long ste
         ready.fetch_add(1);
         while (ready.load() < 2) {
         }
-        const long burst = pace == Pace::bursts ? 10 : 1;
+        const long burst = 10;
         long done = 0;
         const auto t0 = std::chrono::steady_clock::now();
-        if (pace == Pace::lockstep) {
-            for (; done < steps; ++done) {
-                sim.advance(1);
-                meet.wait();
-            }
-        }
-        while (pace != Pace::lockstep && !stop.load(std::memory_order_relaxed)) {
+        while (!stop.load(std::memory_order_relaxed)) {
             sim.advance(burst);
             done += burst;
             if (done >= steps) stop.store(true);
@@ -170,26 +147,21 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
     run(on0, 1, cpu0, kWarmupSteps);
     run(on1, 1, cpu1, kWarmupSteps);
     run(both, 2, cpu0, kWarmupSteps);
-    run_apart(half0, half1, kWarmupSteps, Pace::bursts, pins);
+    run_apart(half0, half1, kWarmupSteps, pins);
     // Per round: the times a step, the slower core's over the faster one's, and the two
     // threads' throughput over the faster core's and over the mean of the two.
     // Apart: the two copies' summed throughput over the faster core's alone (the most two
     // threads could give), and the two threads' over that sum (the share of it they give).
     // The halves' throughput is counted in bond-steps, as the whole's.
     std::vector<double> t0s, t1s, t2s, slower, vs_faster, vs_mean, apart, of_apart, halves,
-        of_halves, lockstep;
+        of_halves;
     const double bonds = both.bonds.size();
     for (int r = 0; r < rounds; ++r) {
         t0s.push_back(run(on0, 1, cpu0, kChunk));
         t1s.push_back(run(on1, 1, cpu1, kChunk));
         t2s.push_back(run(both, 2, cpu0, kChunk));
-        const auto [a0, a1] = run_apart(on0, on1, kChunk, Pace::bursts, pins);
-        const auto [h0, h1] = run_apart(half0, half1, kChunk, Pace::bursts, pins);
-        const auto [f0, f1] = run_apart(half0, half1, kChunk, Pace::free, pins);
-        const auto [l0, l1] = run_apart(half0, half1, kChunk, Pace::lockstep, pins);
-        // Meeting every step, a step takes at least the slower half's free step; what it takes
-        // beyond that is the meeting's cost: the slower free step over the lockstep one.
-        lockstep.push_back(std::max(f0, f1) / std::max(l0, l1));
+        const auto [a0, a1] = run_apart(on0, on1, kChunk, pins);
+        const auto [h0, h1] = run_apart(half0, half1, kChunk, pins);
         const double halves_rate = (half0.bonds.size() / h0 + half1.bonds.size() / h1) / bonds;
         const double speed0 = 1 / t0s.back(), speed1 = 1 / t1s.back(), speed2 = 1 / t2s.back();
         slower.push_back(std::max(speed0, speed1) / std::min(speed0, speed1));
@@ -200,23 +172,6 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
         halves.push_back(halves_rate / std::max(speed0, speed1));
         of_halves.push_back(speed2 / halves_rate);
     }
-    // Thread 0's stages (on CPU 0 in each), a step over every step it ran, warm-up included:
-    // what the two-thread step does beyond its half of the work.
-    std::printf("thread 0's stages on CPU %d, us a step:\n", cpu0);
-    const std::pair<const char*, const Simulation*> staged[] = {
-        {"1 thread", &on0}, {"2 threads", &both}, {"first half", &half0}};
-    for (const auto& [name, sim] : staged) {
-        std::printf("  %-10s", name);
-        double total = 0;
-        for (int st = 0; st < StageTimes::kCount; ++st) {
-            const double us = 1e6 * sim->stage_times().seconds[st] / sim->step;
-            total += us;
-            std::printf(" %s %.1f", StageTimes::names[st], us);
-        }
-        std::printf(" (total %.1f)\n", total);
-    }
-    std::printf("  2 threads' shares of the pairs: %.3f %.3f\n", both.pair_split().fraction(0),
-                both.pair_split().fraction(1));
     std::printf("per core, %d rounds of %ld steps (medians, 10th-90th percentile):\n", rounds,
                 kChunk);
     std::printf("  1 thread on CPU %d %.1f us/step, on CPU %d %.1f us/step; 2 threads %.1f us/step\n",
@@ -237,9 +192,6 @@ int per_core(const Particles& balls, int rounds, const std::vector<int>& cpus) {
                 half0.bonds.size(), half1.bonds.size(), quantile(halves, 0.5),
                 quantile(halves, 0.1), quantile(halves, 0.9), quantile(of_halves, 0.5),
                 quantile(of_halves, 0.1), quantile(of_halves, 0.9));
-    std::printf("  the two halves meeting after every step, the slower one's step not meeting "
-                "/ the step meeting (one step a call): %.3f (%.3f-%.3f)\n",
-                quantile(lockstep, 0.5), quantile(lockstep, 0.1), quantile(lockstep, 0.9));
     return 0;
 }
 
@@ -258,13 +210,12 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[a], "--height") && a + 1 < argc) height = std::stod(argv[++a]);
         else if (!std::strcmp(argv[a], "--packing") && a + 1 < argc) packing = argv[++a];
         else if (!std::strcmp(argv[a], "--fcc")) fcc = true;
-        else if (!std::strcmp(argv[a], "--pair-sums")) g_pair_sums = true;
         else if (!std::strcmp(argv[a], "--per-core") && a + 1 < argc)
             per_core_rounds = std::stoi(argv[++a]);
         else {
             std::fprintf(stderr,
                          "usage: %s [--steps N] [--repeats K] [--packing FILE | --fcc "
-                         "[--height H_m]] [--per-core ROUNDS] [--pair-sums]\n",
+                         "[--height H_m]] [--per-core ROUNDS]\n",
                          argv[0]);
             return 2;
         }
@@ -316,7 +267,6 @@ int main(int argc, char** argv) {
     constexpr int kConfigs = 3;
     constexpr long kWarmupSteps = 1000;
     std::vector<double> secs[kConfigs];
-    StageTimes stages[kConfigs];
     // And each round, two one-thread copies at once, placed by the system as the threads of
     // the runs above are: the steps a second the two cores give this job together with
     // nothing shared, the ceiling that the two-thread run is given as a share of. On a
@@ -329,32 +279,28 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeats; ++r) {
         {
             Simulation copy0 = make_specimen(balls), copy1 = make_specimen(balls);
-            run_apart(copy0, copy1, kWarmupSteps, Pace::bursts);
-            const auto [a0, a1] = run_apart(copy0, copy1, steps, Pace::bursts);
+            run_apart(copy0, copy1, kWarmupSteps);
+            const auto [a0, a1] = run_apart(copy0, copy1, steps);
             copies_rate.push_back(1 / a0 + 1 / a1);
         }
         {
             const int n = balls.size();
             Simulation half0 = half_specimen(balls, 0, n / 2);
             Simulation half1 = half_specimen(balls, n / 2, n);
-            run_apart(half0, half1, kWarmupSteps, Pace::bursts);
-            const auto [h0, h1] = run_apart(half0, half1, steps, Pace::bursts);
+            run_apart(half0, half1, kWarmupSteps);
+            const auto [h0, h1] = run_apart(half0, half1, steps);
             halves_rate.push_back((half0.bonds.size() / h0 + half1.bonds.size() / h1) / all_bonds);
         }
         for (int c = 0; c < kConfigs; ++c) {
             const auto [threads, check] = configs[c];
             omp_set_num_threads(threads);
             Simulation sim = make_specimen(balls, check);
-            // Warm the caches and the neighbour lists, and let the threads' shares settle
-            // (work_split.h: from an even split they move every kBalanceEvery = 200 steps).
+            // Warm the caches and the neighbour lists.
             sim.advance(kWarmupSteps);
-            const StageTimes before = sim.stage_times();
             const auto t0 = std::chrono::steady_clock::now();
             sim.advance(steps);
             secs[c].push_back(
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-            for (int s = 0; s < StageTimes::kCount; ++s)
-                stages[c].seconds[s] += sim.stage_times().seconds[s] - before.seconds[s];
             if (r < repeats - 1) continue;
             // The hash shows the thread counts agree bit for bit (and lets a kernel rewrite be
             // checked against the old one: same steps, same hash).
@@ -362,12 +308,6 @@ int main(int argc, char** argv) {
                         "%016llx\n",
                         threads, sim.events.size(), sim.neighbour_rebuilds(),
                         static_cast<unsigned long long>(sim.state_hash()));
-            if (threads > 1) {
-                std::printf("  [%d threads] shares of the pairs at the end:", threads);
-                for (int t = 0; t < threads; ++t)
-                    std::printf(" %.3f", sim.pair_split().fraction(t));
-                std::printf("\n");
-            }
         }
     }
     auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
@@ -382,15 +322,6 @@ int main(int argc, char** argv) {
                     threads, check ? "" : " (no instability check)", med, 1e6 * med / steps,
                     ball_steps / 1e6, bond_steps / 1e6, bond_steps / 1e6 / threads,
                     check ? "speed-up" : "time ratio to the checked run", check ? base / med : med / base);
-        double total = 0;
-        for (double s : stages[c].seconds) total += s;
-        // Thread 0's time in each stage, as a share and per step (the sum over the repeats).
-        std::printf("  stages:");
-        for (int s = 0; s < StageTimes::kCount; ++s)
-            std::printf(" %s %.0f%% (%.1f us)", StageTimes::names[s],
-                        100 * stages[c].seconds[s] / total,
-                        1e6 * stages[c].seconds[s] / (double(steps) * repeats));
-        std::printf("\n");
     }
     std::vector<double> ratios;
     for (int r = 0; r < repeats; ++r) ratios.push_back(secs[0][r] / secs[1][r]);

@@ -1,7 +1,7 @@
-// What the threads' meeting points cost on this machine (solver/spin_barrier.h says why it
-// matters): an empty OpenMP parallel region (a fork and a join), an OpenMP barrier, and the
-// solver's SpinBarrier, each with two threads that arrive together, as medians over rounds;
-// then a cache line's round trip between the two cores, and the SpinBarrier with one thread late.
+// What the threads' meeting points cost on this machine (a threaded step forks once and meets
+// once, solver/parallel/team.h): an empty OpenMP parallel region (a fork and a join) and an
+// OpenMP barrier, each with two threads that arrive together, as medians over rounds; then a
+// cache line's round trip between the two cores, and the barrier with one thread late.
 // Then what a system call costs the pass after it: a sweep touching one line in each page of
 // 5 MB (about a step's working set), best of many, with and without a system call before each
 // sweep. Where the kernel's page-table isolation runs without PCID, each call empties the TLB
@@ -24,7 +24,6 @@
 #include <vector>
 
 #include "cpus.h"
-#include "solver/spin_barrier.h"
 
 namespace {
 
@@ -75,19 +74,13 @@ int main() {
 #pragma omp barrier
         }
     });
-    fragkit::SpinBarrier spin;
-    spin.reset(2, true);
-    const double spin_barrier = per_call_us(100000, [&](int reps) {
-#pragma omp parallel num_threads(2)
-        for (int k = 0; k < reps; ++k) spin.wait();
-    });
-    std::printf("2 threads: empty OpenMP region %.2f us, OpenMP barrier %.2f us, SpinBarrier %.2f us\n",
-                region, omp_barrier, spin_barrier);
+    std::printf("2 threads: empty OpenMP region %.2f us, OpenMP barrier %.2f us\n", region,
+                omp_barrier);
 
     // What moving one cache line between the two cores takes: each thread, pinned, waits for
     // the counter to reach its turn and passes it on. A round trip is two transfers, and every
     // meeting point of a step (and every line at the cut between the threads' shares) pays at
-    // least one. Then the SpinBarrier as a step meets it, with one thread late: the threads
+    // least one. Then an OpenMP barrier as a step meets it, with one thread late: the threads
     // take turns doing a fixed piece of work before they wait, and what a round takes beyond
     // that work is what the barrier adds after the late thread's arrival.
     alignas(64) std::atomic<long> turn{0};
@@ -124,12 +117,12 @@ int main() {
             fragkit::bench::pin_to_cpu(cpus[t]);
             for (int k = 0; k < reps; ++k) {
                 if (k % 2 == t) work();
-                spin.wait();
+#pragma omp barrier
             }
         }
     });
     fragkit::bench::pin_to_cpu(cpus[0]);
-    std::printf("a cache line between CPU %d and CPU %d and back: %.3f us; SpinBarrier after a "
+    std::printf("a cache line between CPU %d and CPU %d and back: %.3f us; OpenMP barrier after a "
                 "late thread's arrival: %.3f us (a round %.3f us, its work alone %.3f us)\n",
                 cpus[0], cpus[1], round_trip, late_round - work_alone, late_round, work_alone);
 

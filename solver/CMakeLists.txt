@@ -19,7 +19,7 @@ add_library(fragkit_solver STATIC
   simulation.cpp
   step.cpp
   walls.cpp
-  work_split.cpp
+  parallel/team.cpp
 )
 add_library(fragkit::solver ALIAS fragkit_solver)
 target_include_directories(fragkit_solver PUBLIC ${PROJECT_SOURCE_DIR})

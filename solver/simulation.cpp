@@ -42,9 +42,9 @@ Simulation::Simulation(Particles balls_in, Bonds bonds_in, std::vector<WallDef> 
     for (int b = 1; b < bonds.size(); ++b)  // the contact list's merge relies on this order
         FRAGKIT_ASSERT(std::make_pair(bonds.i[b - 1], bonds.j[b - 1]) <
                        std::make_pair(bonds.i[b], bonds.j[b]));
-    bond_load_.assign(bonds.forces.size(), BondLoadBlock{});
+    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     bond_inc_.build(balls.size(), bonds.i, bonds.j);
-    direct_threads_ = 0;
+    plan_.threads = 0;
     refresh();
 }
 
@@ -54,17 +54,10 @@ void Simulation::refresh() {
 }
 
 bool Simulation::needs_rebuild() const {
-    std::vector<Vec3> wall_displacement;
-    for (const Wall& w : walls) wall_displacement.push_back(w.displacement);
-    return needs_rebuild(max_move_excess_, wall_displacement);
-}
-
-bool Simulation::needs_rebuild(double max_move_excess,
-                               const std::vector<Vec3>& wall_displacement) const {
     const double half2 = 0.25 * skin_ * skin_;
-    if (max_move_excess > 0.0 || groups_need_rebuild()) return true;
+    if (max_move_excess_ > 0.0 || groups_need_rebuild()) return true;
     for (std::size_t w = 0; w < walls.size(); ++w)
-        if ((wall_displacement[w] - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
+        if ((walls[w].displacement - wall_disp_at_rebuild_[w]).squaredNorm() > half2) return true;
     return false;
 }
 
@@ -110,7 +103,7 @@ void Simulation::rebuild_neighbours() {
     contacts = std::move(next);
     contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     contact_inc_.build(balls.size(), contacts.i, contacts.j);
-    direct_threads_ = 0;
+    plan_.threads = 0;
 
     // Ball-wall candidates, sorted by (wall, ball), merged the same way.
     WallContacts wnext;
@@ -570,8 +563,8 @@ void Simulation::load_state(StateReader& r) {
             r.fail("a wall contact names a wall or ball that does not exist");
     contact_load_.assign(contacts.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     contact_inc_.build(n, contacts.i, contacts.j);
-    direct_threads_ = 0;
-    bond_load_.assign(bonds.forces.size(), BondLoadBlock{});
+    plan_.threads = 0;
+    bond_load_.assign(bonds.size(), PairLoad{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     bond_inc_.build(n, bonds.i, bonds.j);
     index_wall_contacts();
     finite_ = true;
@@ -582,9 +575,7 @@ void Simulation::load_state(StateReader& r) {
 namespace fragkit {
 
 Vec3 Simulation::bond_force_on_j(int k) const {
-    const BondLoadBlock& l = bond_load_[k / BondLoadBlock::kLanes];
-    const int lane = k % BondLoadBlock::kLanes;
-    return {l.f[0][lane], l.f[1][lane], l.f[2][lane]};
+    return bond_load_[k].f_j;
 }
 
 Eigen::Matrix3d Simulation::average_stress(const Vec3& centre, double radius) const {

@@ -11,13 +11,11 @@
 #include "ball_motion.h"
 #include "bond_lanes.h"
 #include "bonds.h"
-#include "chunk_queue.h"
 #include "events.h"
 #include "material.h"
+#include "parallel/team.h"
 #include "particles.h"
-#include "spin_barrier.h"
 #include "walls.h"
-#include "work_split.h"
 
 namespace fragkit {
 
@@ -41,9 +39,8 @@ struct SolverParams {
     /// not depend on it (step.cpp); tests set 0 to run small specimens through the threaded path.
     int parallel_min_balls = 2048;
     /// Sum each ball's pair loads from its last pair to its first (the default) rather than in
-    /// pair order (step.cpp, update_direct). Faster on several threads: at each cut between the
-    /// threads' shares only the loads across it then cross between the cores (bench/README.md). The two orders round differently, so they give different histories, each
-    /// the same for any thread count.
+    /// pair order (step.cpp). The two orders round differently, so they give different
+    /// histories, each the same for any thread count.
     bool reversed_sums = true;
 };
 
@@ -98,11 +95,6 @@ struct PairLoad {
     Vec3 t_j;  ///< torque on ball j [N m]
 };
 
-/// One pair's load on a ball whose resultant is gathered (step.cpp).
-struct GatherSlot {
-    double f[3], t[3];  ///< force [N] and torque [N m] on the ball
-};
-
 /// For each ball, the pairs it belongs to, in pair order. The pairs are sorted by (i, j), so
 /// those where ball b is i are one run of indices [start_i[b], start_i[b + 1]), and every pair
 /// where b is j has a smaller i and so comes before that run: b's pairs in order are the list
@@ -111,13 +103,6 @@ struct GatherSlot {
 struct Incidence {
     std::vector<int> start_i, start_j, as_j;
     void build(int n_balls, const std::vector<int>& i, const std::vector<int>& j);
-};
-
-struct StageTimes {
-    static constexpr int kCount = 6;
-    static constexpr std::array<const char*, kCount> names = {
-        "neighbours", "bond_forces", "contact_forces", "own_balls", "sync", "shared_balls"};
-    std::array<double, kCount> seconds{};
 };
 
 class CellGrid;
@@ -148,14 +133,6 @@ public:
     double dt() const { return dt_; }
     double critical_dt() const { return critical_dt_; }
     int neighbour_rebuilds() const { return rebuilds_; }
-    const StageTimes& stage_times() const { return times_; }
-    /// Fix the threads' shares of each step's work (thread t takes fractions[t]; one entry per
-    /// thread the steps will run with) instead of following their measured speeds. The state
-    /// does not depend on the split: tests use this to show it.
-    void set_work_split(const std::vector<double>& fractions);
-    /// The threads' current shares of the bonds (the ball contacts are cut at the same balls;
-    /// the balls shared between threads go to whichever thread is free, step.cpp).
-    const WorkSplit& pair_split() const { return pair_split_; }
 
     // Diagnostics, computed on demand (not in the step).
     double kinetic_energy() const;  ///< translational + rotational [J]
@@ -188,71 +165,39 @@ private:
     void rebuild_neighbours();
     void update_timestep();
     bool needs_rebuild() const;
-    /// The same test for a move excess and walls' travel other than the members' (a thread's
-    /// StepOutlook, step.cpp).
-    bool needs_rebuild(double max_move_excess, const std::vector<Vec3>& wall_displacement) const;
 
-    // Stages of one step (step.cpp), run by advance in one parallel region for all its steps.
-    /// Thread 0, before a step that begins in full: the neighbour check and rebuild, the
-    /// time-step check, the threads' split; returns a problem that stops the run before it.
+    // Stages of one step (step.cpp), each over a range of pairs or balls.
+    /// The neighbour check and rebuild, the time-step check and the threads' plan; returns a
+    /// problem that stops the run before the step.
     std::uint32_t begin_step(int threads);
-    /// Thread t, step k of the call: its shares of the pairs, then its own balls moved.
-    void pair_phase(int t, long k);
-    /// Thread t, after every pair phase: its share of the shared balls, gathered and moved.
-    void shared_phase(int t);
-    /// What a thread needs of the step's outcome to decide, without waiting for thread 0, how
-    /// the next step begins: its own copy of the members that end_step updates, moved on by
-    /// look_ahead on every thread alike (so every copy is bitwise the others), and written
-    /// back to the members by end_step from thread 0's.
-    struct StepOutlook {
-        std::vector<Vec3> wall_displacement;
-        double max_move_excess = 0.0, ke_max = 0.0;
-        int growth_streak = 0, balance_steps = 0;
-    };
-    /// The outlook from the members (while thread 0 changes none of them).
-    void sync_outlook(StepOutlook& o) const;
-    /// Each thread, after every part of a step: moves the outlook on by the step's results,
-    /// says whether the shares are due to move and whether the neighbours need a rebuild
-    /// (then the next step begins in full), and returns the problem that stops the run.
-    std::uint32_t look_ahead(StepOutlook& o, bool& new_shares, bool& rebuild) const;
-    /// Thread 0, after step k's look_ahead: the new shares, the walls' totals, the outlook
-    /// into the members, the break events; returns `status`.
-    std::uint32_t end_step(long k, const StepOutlook& o, bool new_shares, std::uint32_t status);
-    /// Per thread, the steps it has finished after the step's last barrier (step.cpp).
-    StepProgress progress_;
-    /// Thread 0's stage times: add the time since the last lap to `stage` (others: nothing).
-    void lap(int t, int stage);
-    double lap_from_ = 0.0;  ///< [s], steady clock
-    SpinBarrier barrier_;     ///< the region's barrier (spin_barrier.h)
+    /// The threads' shares of the pairs and the balls (parallel/team.h).
+    void make_plan(int threads);
+    /// Bond blocks [blk_lo, blk_hi): their forces, breaks (appended to `broken`) and loads,
+    /// added to the balls' sums as they go (`sum`, one thread) or stored in bond_load_.
+    void bond_forces(int blk_lo, int blk_hi, bool sum, std::vector<BondBreakEvent>& broken);
+    /// Ball contacts [c_lo, c_hi): which touch (listed in `touching`), then their laws and
+    /// loads, summed as they go or stored in contact_load_.
+    void contact_forces(int c_lo, int c_hi, bool sum, std::vector<int>& touching);
+    /// The wall contacts of balls [b_lo, b_hi): force, shear history and load on the ball.
+    void wall_forces(int b_lo, int b_hi);
+    /// Balls [b_lo, b_hi): the resultant, from the stored pair loads where `gather` (else the
+    /// pair stages summed them), then gravity, external and wall forces.
+    void ball_sums(int b_lo, int b_hi, bool gather);
+    /// Balls [b_lo, b_hi) moved by dt (ball_motion.h).
+    BallMotionResult integrate(int b_lo, int b_hi);
+    /// The walls' totals and travel, the stability checks, the events; returns a problem that
+    /// stops the run after the step.
+    std::uint32_t end_step();
     BallMotion motion_{};     ///< the balls' arrays as the integration takes them, this step
     bool uniform_ = true;     ///< every ball has the same radius (checked once a call)
-    /// Bonds broken at step k of the call, in the order found, in broken_[k % 2]: a thread may
-    /// find the next step's while thread 0 still emits this one's. Their step and time are
-    /// set when end_step emits them.
-    std::array<std::vector<BondBreakEvent>, 2> broken_;
-    void bond_pass(int t, long step_k);  // thread t's share of the bonds, step step_k (step.cpp)
-    /// Thread t's share of the ball contacts in two parts: which touch (returns how many;
-    /// they are listed in touching_[t]), then their laws and loads.
-    int contact_scan(int t);
-    void contact_loads(int t, int touching);
-    /// Thread t asks for the lines of the cut that its bond pass reads and writes (cut_reads_).
-    void prefetch_cut(int t) const;
-    /// Wall contact c: its force, shear history and load on its ball.
-    void wall_contact(int c);
-    /// Balls [b_lo, b_hi): the resultant of the ones not summed directly, then gravity,
-    /// external and wall forces.
-    void finish_balls(int b_lo, int b_hi);
-    /// Balls [b_lo, b_hi) through the rest of the step: their wall contacts, finish_balls and
-    /// the integration.
-    BallMotionResult move_balls(int b_lo, int b_hi);
-    /// How the pair passes' items are split among the threads (work_split.h), rebalanced
-    /// every kBalanceEvery steps unless set_work_split fixed them.
-    WorkSplit pair_split_;
-    bool balance_ = true;
-    int balance_steps_ = 0;
-    static constexpr int kBalanceEvery = 200;
-    /// Which balls the pair passes sum directly with this many threads (step.cpp).
-    void update_direct(int threads);
+    bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics
+    /// Which thread owns which pairs and balls (parallel/team.h); threads = 0: stale.
+    parallel::Plan plan_;
+    /// Per thread, this step: the bonds it found broken, its touching ball contacts, and its
+    /// balls' motion results.
+    std::vector<std::vector<BondBreakEvent>> broken_{1};
+    std::vector<std::vector<int>> touching_{1};
+    std::vector<BallMotionResult> motion_parts_;
     /// wall_inc_ and wall_load_ for the current wall_contacts.
     void index_wall_contacts();
     /// move_limit2_ for the lists just built from `grid` (simulation.cpp).
@@ -296,7 +241,9 @@ private:
     bool finite_ = true;           ///< the last step's forces and positions were all finite
     double ke_max_ = 0.0;          ///< largest kinetic energy of one ball after the last step [J]
     int growth_streak_ = 0;        ///< steps in a row on which ke_max_ more than doubled
-    std::vector<BondLoadBlock> bond_load_;  ///< per block of bonds (bond_lanes.h)
+    /// Per bond, stored by the threaded step and at the last step of an advance() call: one
+    /// record a pair, so that a ball's gather reads one or two lines for each of its pairs.
+    std::vector<PairLoad> bond_load_;
     /// Per ball contact, at the last step of an advance() call; valid where its fn is not 0.
     std::vector<PairLoad> contact_load_;
     Vec3 bond_force_on_j(int k) const;  ///< bond k's load on its ball j at the last step [N]
@@ -308,71 +255,6 @@ private:
     /// Each ball's wall contacts, in wall-contact order: wall_inc_[wall_inc_start_[b] ..
     /// wall_inc_start_[b + 1]).
     std::vector<int> wall_inc_start_, wall_inc_;
-    std::vector<BallMotionResult> motion_parts_;  ///< per thread, from the integration
-    /// Per ball: it has pairs, and the pair passes begin its sum on the fly (step.cpp).
-    std::vector<std::uint8_t> has_sum_;
-    /// Per thread: the balls whose sums it begins, zeroed before its passes.
-    std::vector<std::vector<int>> sum_zero_;
-    std::vector<std::vector<int>> touching_;     ///< per thread: its touching ball contacts
-    /// Per thread, its own balls as runs [first, second), moved in its pair phase (step.cpp).
-    std::vector<std::vector<std::pair<int, int>>> own_;
-    /// The other balls (with pairs in several threads' shares, and the few between them that
-    /// kFillGap adds), as runs [first, second) of at most kChunkBalls, in ball order; chunk k
-    /// of the shared phase is runs chunk_start_[k] .. chunk_start_[k + 1] (kChunkBalls balls,
-    /// the last one fewer), taken from queue_.
-    std::vector<std::pair<int, int>> shared_;
-    std::vector<int> chunk_start_;
-    ChunkQueue queue_;
-    /// Two-thread step bench, chunks of 64 balls against the shared balls split in fixed
-    /// shares after a barrier, alternating every 200 steps in one run (one-off, 58 rounds, five
-    /// runs): 1.3-2.5% less time a step. Chunks of 8-40 balls gained 0.6-1.8% (bench/README.md).
-    static constexpr int kChunkBalls = 64;
-    /// Along a cut the balls with pairs in two shares come a few at a time, 1-3 balls of one
-    /// thread's own between them (the step bench's specimen: 318-332 in 53-59 runs). Those
-    /// few lie on cache lines that hold shared balls too (24 bytes a ball in each array), and
-    /// as own balls they made the integration run over some 50 runs of a few balls on each
-    /// side. Gaps of fewer than kFillGap balls are moved in the shared phase with the balls
-    /// around them: two-thread step bench, alternating with no filling, ahead in 6 of 6
-    /// pairs, 0.887 to 0.903 of the halves (bench/README.md).
-    static constexpr int kFillGap = 4;
-    bool spin_waits_ = true;  ///< each thread has a core (a waiter spins before it yields)
-    std::vector<int> contact_cut_;  ///< thread t's ball contacts: [cut[t], cut[t + 1])
-    /// Per bond block: a bond of it has a slot on one side.
-    std::vector<std::uint8_t> gathered_block_;
-    /// The pair loads that a ball's sums take after the pair passes, one slot per pair, the
-    /// ball's own side of the load (-f_j for its i pairs), written by whichever thread
-    /// computes the pair. In the order finish_balls adds them, ball b's are slots
-    /// gather_start_[b] .. gather_start_[b + 1] (none for most balls), and slot k lies at
-    /// gather_[gather_pos_[k]]. The slots, rather than the pair blocks' lane arrays: the
-    /// gather would read those line by line, several lines a pair, written by the other core.
-    std::vector<GatherSlot> gather_;
-    std::vector<int> gather_start_;
-    /// Where slot k lies: the slots are laid out by the thread that writes them (the one that
-    /// computes the pair), thread 0's first, each thread's in the order above.
-    std::vector<int> gather_pos_;
-    /// Per slot, its ball contact (whose fn = 0 means no load and a stale slot), or -1 (a bond).
-    std::vector<int> gather_contact_;
-    /// Per bond and per ball contact: where the slots of its ball i and ball j lie in gather_,
-    /// -1 where the pair pass adds the load to the ball's sum directly.
-    std::vector<std::array<int, 2>> bond_slot_, contact_slot_;
-    /// Per thread, what its bond blocks use that another thread had last: the balls of the
-    /// shared phase they read (moved by whichever thread took their chunk) and the thread's
-    /// own region of gather_, [slot_lo, slot_hi) (read by whichever thread gathered it), asked
-    /// for at its bond pass's position `at` (step.cpp, prefetch_cut); -1: no block reads one.
-    /// Two-thread step bench, alternating with only the gathered blocks' (which left the last
-    /// thread none): ahead in 5 of 7 pairs, 0.898 to 0.905 of the halves (bench/README.md).
-    struct CutReads {
-        std::vector<int> balls;
-        int slot_lo = 0, slot_hi = 0;
-        int at = -1;
-    };
-    std::vector<CutReads> cut_reads_;
-    /// How many bond blocks ahead of the first that reads a ball of the shared phase prefetch_cut
-    /// asks (a block takes about 0.6-1 us on the bench's machine: several microseconds' warning).
-    static constexpr int kCutPrefetchLead = 8;
-    bool keep_loads_ = true;  ///< this step keeps every pair's load for the diagnostics (advance)
-    int direct_threads_ = 0;  ///< the thread count the sums' tables are for; 0 = stale
-    StageTimes times_;
 };
 
 /// The critical time step estimate of physics.md (before the safety factor) [s]:

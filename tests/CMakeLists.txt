@@ -9,10 +9,7 @@ add_executable(fragkit_tests
   solver/contact_lanes_test.cpp
   solver/dynamics_test.cpp
   solver/neighbors_test.cpp
-  solver/chunk_queue_test.cpp
-  solver/spin_barrier_test.cpp
   solver/verlet_test.cpp
-  solver/work_split_test.cpp
   run/case_test.cpp
   run/history_test.cpp
   run/run_test.cpp

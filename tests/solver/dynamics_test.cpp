@@ -210,9 +210,9 @@ std::vector<WallDef> closing_plates(const Particles& p, double speed) {
 
 // A small fracture: a bonded block crushed between two plates until bonds break. Threaded
 // whatever its size (parallel_min_balls = 0), so that with several threads each one has its
-// share of bonds, contacts and balls, and balls at the shares' edges go through the gather.
+// share of bonds, contacts and balls, and every ball's sum is gathered from stored loads.
 // `reversed`: each ball's loads summed from its last pair (SolverParams::reversed_sums).
-Simulation crushed_block(bool reversed) {
+Simulation crushed_block(bool reversed = true) {
     Particles p = test::fcc_block(4);
     Bonds b = install_bonds(p, 2e-6);
     std::vector<WallDef> plates = closing_plates(p, 0.5);
@@ -229,45 +229,22 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
     std::uint64_t first[2] = {0, 0};
     for (bool reversed : {false, true}) {
         SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
-        auto crushed_block = [reversed] { return fragkit::crushed_block(reversed); };
         const int saved = omp_get_max_threads();
         std::vector<std::uint64_t> hashes;
         std::vector<std::size_t> breaks;
-        for (int threads : {1, 2, 3, 1, 2, 3}) {  // 3: shares of unequal sizes
+        for (int threads : {1, 2, 3, 5, 1, 2, 3}) {  // 3, 5: shares of unequal sizes
             omp_set_num_threads(threads);
-            Simulation sim = crushed_block();
+            Simulation sim = crushed_block(reversed);
             ASSERT_EQ(sim.advance(2000), kStepOk);
             hashes.push_back(sim.state_hash());
             breaks.push_back(sim.events.size());
         }
-        // The thread count changed between steps, as `fragkit study` does when it hands a finished
-        // job's cores to a running one: still the same state.
+        // The thread count changed between steps, as `fragkit study` does when it hands a
+        // finished job's cores to a running one: still the same state.
         {
-            Simulation sim = crushed_block();
+            Simulation sim = crushed_block(reversed);
             for (int chunk = 0; chunk < 8; ++chunk) {
                 omp_set_num_threads(1 + chunk % 3);
-                ASSERT_EQ(sim.advance(250), kStepOk);
-            }
-            hashes.push_back(sim.state_hash());
-            breaks.push_back(sim.events.size());
-        }
-        // Uneven shares, as WorkSplit gives a slower core, and shares that move between chunks of
-        // steps, as its rebalancing does: still the same state.
-        for (const std::vector<double>& split :
-             std::vector<std::vector<double>>{{0.1, 0.9}, {0.8, 0.2}, {0.2, 0.3, 0.5}}) {
-            omp_set_num_threads(static_cast<int>(split.size()));
-            Simulation sim = crushed_block();
-            sim.set_work_split(split);
-            ASSERT_EQ(sim.advance(2000), kStepOk);
-            hashes.push_back(sim.state_hash());
-            breaks.push_back(sim.events.size());
-        }
-        {
-            omp_set_num_threads(2);
-            Simulation sim = crushed_block();
-            for (int chunk = 0; chunk < 8; ++chunk) {
-                const double f = 0.15 + 0.1 * chunk;
-                sim.set_work_split({f, 1.0 - f});
                 ASSERT_EQ(sim.advance(250), kStepOk);
             }
             hashes.push_back(sim.state_hash());
@@ -285,17 +262,36 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
     EXPECT_NE(first[0], first[1]);
 }
 
-// Within one call most steps begin without the threads meeting (step.cpp: a thread starts the
-// next step's pairs while thread 0 ends the step, and the break events get their step and time
-// then). A call of one step always begins in full. So the same fracture run in one call and in
-// calls of one step, on two and three threads, must give the same events, step and time bit for
-// bit, and the same state.
+// The threads' pair phase inside another parallel region gets a team of one (OpenMP's nesting
+// default): the plan's shares are then all taken by that one thread, and the state is the same.
+TEST(Determinism, AStepNestedInAParallelRegionStillDoesEveryShare) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(1);
+    Simulation alone = crushed_block();
+    ASSERT_EQ(alone.advance(600), kStepOk);
+    omp_set_num_threads(2);
+    std::uint64_t nested_hash = 0;
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        {
+            Simulation nested = crushed_block();
+            if (nested.advance(600) == kStepOk) nested_hash = nested.state_hash();
+        }
+    }
+    omp_set_num_threads(saved);
+    EXPECT_EQ(nested_hash, alone.state_hash());
+}
+
+// The same fracture run in one call and in calls of one step, on two and three threads, gives
+// the same events, step and time bit for bit, and the same state: the break events get their
+// step and time at the step's end, from whichever thread found them.
 TEST(Determinism, BreakEventsAreTheSameInOneCallAsInCallsOfOneStep) {
     const int saved = omp_get_max_threads();
     for (int threads : {2, 3}) {
         SCOPED_TRACE(threads);
         omp_set_num_threads(threads);
-        Simulation whole = crushed_block(true), stepped = crushed_block(true);
+        Simulation whole = crushed_block(), stepped = crushed_block();
         constexpr int kSteps = 2000;
         ASSERT_EQ(whole.advance(kSteps), kStepOk);
         std::vector<long> seen_at;  // per event, the step after which it was first there
@@ -327,8 +323,8 @@ TEST(Determinism, BreakEventsAreTheSameInOneCallAsInCallsOfOneStep) {
 }
 
 // Loose balls (no bonds) squeezed between two plates and set moving: their contacts keep
-// closing and opening, so balls at the shares' edges are gathered while some of their contacts
-// have just come apart (fn = 0, the load slot stale from the last step they touched).
+// closing and opening, so balls are gathered while some of their contacts have just come apart
+// (fn = 0, the stored load stale from the last step they touched).
 Simulation colliding_balls(bool reversed) {
     Particles p = test::fcc_block(4, 0.05 * kR);
     for (int b = 0; b < p.size(); ++b)
@@ -344,15 +340,12 @@ Simulation colliding_balls(bool reversed) {
 TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
     for (bool reversed : {false, true}) {
         SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
-        auto colliding_balls = [reversed] { return fragkit::colliding_balls(reversed); };
         const int saved = omp_get_max_threads();
         std::vector<std::uint64_t> hashes;
         int opened_total = 0;
-        for (const std::vector<double>& split :
-             std::vector<std::vector<double>>{{1.0}, {0.5, 0.5}, {0.3, 0.7}, {0.2, 0.3, 0.5}}) {
-            omp_set_num_threads(static_cast<int>(split.size()));
-            Simulation sim = colliding_balls();
-            if (split.size() > 1) sim.set_work_split(split);
+        for (int threads : {1, 2, 3}) {
+            omp_set_num_threads(threads);
+            Simulation sim = colliding_balls(reversed);
             // Count the contacts that were touching one step and apart the next (between
             // rebuilds, when a contact keeps its index), so the test is known to exercise them.
             int opened = 0;
@@ -366,7 +359,7 @@ TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
                 last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
                 last_rebuilds = sim.neighbour_rebuilds();
             }
-            if (split.size() == 1) opened_total = opened;
+            if (threads == 1) opened_total = opened;
             hashes.push_back(sim.state_hash());
         }
         omp_set_num_threads(saved);
