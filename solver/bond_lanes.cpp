@@ -1,6 +1,8 @@
-// See bond_lanes.h. Each expression is written as the scalar one it mirrors associates, since
-// bitwise agreement depends on the order of operations. Branch-free: | and & rather than || and
-// &&, and selects rather than ifs, or the loop would not vectorise (the values are the same).
+// See bond_lanes.h. The pair's linear contact and the bond's update are the scalar laws' own
+// arithmetic (LinearContact::step, ParallelBond::step); the geometry, the failure test and the
+// pair's assembly are written as the scalar ones associate, since bitwise agreement depends on
+// the order of operations. Branch-free: | and & rather than || and &&, and selects rather than
+// ifs, or the loop would not vectorise (the values are the same).
 #include "bond_lanes.h"
 
 #include <algorithm>
@@ -45,43 +47,32 @@ template <bool kUniform>
         const double dtt = dot3(thx, thy, thz, nx, ny, nz);
         const double dtbx = thx - dtt * nx, dtby = thy - dtt * ny, dtbz = thz - dtt * nz;
 
-        // LinearContact::compute, which acts only when the balls touch (gap <= 0).
+        // The pair's linear contact (LinearContact::step), which acts only when the balls touch
+        // (gap <= 0).
         const bool touching = gap <= 0.0;
-        double cfx = st.cfs[0][k], cfy = st.cfs[1][k], cfz = st.cfs[2][k];
-        const double cdot = dot3(cfx, cfy, cfz, nx, ny, nz);  // rotate_into_plane
-        cfx = (cfx - cdot * nx) - lin_ks * dusx;                // then fs -= ks dus
-        cfy = (cfy - cdot * ny) - lin_ks * dusy;
-        cfz = (cfz - cdot * nz) - lin_ks * dusz;
-        const double cfn = -lin_kn * gap;
-        const double limit = c.friction * cfn;
-        const double cfs2 = dot3(cfx, cfy, cfz, cfx, cfy, cfz);
-        const bool slides = cfs2 > limit * limit;
-        const double slip = limit / std::sqrt(cfs2);  // fs *= limit / sqrt(fs2)
-        cfx = !touching ? 0.0 : slides ? cfx * slip : cfx;
-        cfy = !touching ? 0.0 : slides ? cfy * slip : cfy;
-        cfz = !touching ? 0.0 : slides ? cfz * slip : cfz;
+        const LinearContact::Step lin =
+            LinearContact::step(nx, ny, nz, gap, dusx, dusy, dusz, lin_kn, lin_ks, c.friction,
+                                st.cfs[0][k], st.cfs[1][k], st.cfs[2][k]);
+        const double cfn = lin.fn, cfx = lin.fsx, cfy = lin.fsy, cfz = lin.fsz;
         double fx = touching ? cfn * nx + cfx : 0.0;  // f_j = fn n + fs
         double fy = touching ? cfn * ny + cfy : 0.0;
         double fz = touching ? cfn * nz + cfz : 0.0;
 
-        // ParallelBond::update.
+        // The bond's update (ParallelBond::step).
         const double fn0 = st.fn[k], mt0 = st.mt[k];
         const double fsx0 = st.fs[0][k], fsy0 = st.fs[1][k], fsz0 = st.fs[2][k];
         const double mbx0 = st.mb[0][k], mby0 = st.mb[1][k], mbz0 = st.mb[2][k];
-        double fsx = fsx0, fsy = fsy0, fsz = fsz0;
-        double mbx = mbx0, mby = mby0, mbz = mbz0;
-        const double sdot = dot3(fsx, fsy, fsz, nx, ny, nz);
-        const double mdot = dot3(mbx, mby, mbz, nx, ny, nz);
-        fsx = (fsx - sdot * nx) - ks_area * dusx;
-        fsy = (fsy - sdot * ny) - ks_area * dusy;
-        fsz = (fsz - sdot * nz) - ks_area * dusz;
-        mbx = (mbx - mdot * nx) - kn_inertia * dtbx;
-        mby = (mby - mdot * ny) - kn_inertia * dtby;
-        mbz = (mbz - mdot * nz) - kn_inertia * dtbz;
-        const double fn = fn0 + kn_area * dun;
-        const double mt = mt0 - ks_polar * dtt;
+        const ParallelBond::Forces b =
+            ParallelBond::step(nx, ny, nz, dun, dusx, dusy, dusz, dtt, dtbx, dtby, dtbz, kn_area,
+                               ks_area, ks_polar, kn_inertia, fn0, fsx0, fsy0, fsz0, mt0, mbx0,
+                               mby0, mbz0);
+        const double fn = b.fn, mt = b.mt;
+        const double fsx = b.fsx, fsy = b.fsy, fsz = b.fsz, mbx = b.mbx, mby = b.mby, mbz = b.mbz;
 
-        // ParallelBond::check.
+        // ParallelBond::check, mirrored: written as a function of its own and inlined here,
+        // the test keeps GCC 12 from vectorising this loop (the step bench's step took 915 us
+        // against 425 us), so the lanes and the scalar check are held to each other bit for
+        // bit by tests/solver/bond_lanes_test.cpp instead.
         const double sigma_n = fn * inv_area;
         const double t_margin = c.tensile_strength - sigma_n;
         const double mb2 = dot3(mbx, mby, mbz, mbx, mby, mbz);

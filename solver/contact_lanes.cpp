@@ -1,5 +1,5 @@
-// See contact_lanes.h. Written as bond_lanes.cpp is: each expression associates as the scalar
-// one it mirrors, and selects stand for the scalar branches.
+// See contact_lanes.h. The law is LinearContact::step, the scalar law's own arithmetic; the
+// geometry is written as the scalar one associates (lane_geometry.h).
 #include "contact_lanes.h"
 
 #include <cmath>
@@ -32,23 +32,11 @@ template <bool kUniform>
         const double arm_i = g.arm_i, arm_j = g.arm_j;
         const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;
 
-        // LinearContact::compute: rotate_into_plane, fs -= ks dus, then the Coulomb limit; a
-        // gap (rounding can leave one after the caller's distance test) clears the contact.
-        const bool touching = gap <= 0.0;
-        double fsx = l.fs[0][k], fsy = l.fs[1][k], fsz = l.fs[2][k];
-        const double sdot = dot3(fsx, fsy, fsz, nx, ny, nz);
-        fsx = (fsx - sdot * nx) - ks * dusx;
-        fsy = (fsy - sdot * ny) - ks * dusy;
-        fsz = (fsz - sdot * nz) - ks * dusz;
-        const double fn_touch = -kn * gap;
-        const double limit = friction * fn_touch;
-        const double fs2 = dot3(fsx, fsy, fsz, fsx, fsy, fsz);
-        const bool slides = fs2 > limit * limit;
-        const double slip = limit / std::sqrt(fs2);
-        fsx = !touching ? 0.0 : slides ? fsx * slip : fsx;
-        fsy = !touching ? 0.0 : slides ? fsy * slip : fsy;
-        fsz = !touching ? 0.0 : slides ? fsz * slip : fsz;
-        const double fn = touching ? fn_touch : 0.0;
+        // The law: LinearContact::step, the scalar law's own arithmetic. A gap (rounding can
+        // leave one after the caller's distance test) clears the contact.
+        const LinearContact::Step law = LinearContact::step(
+            nx, ny, nz, gap, dusx, dusy, dusz, kn, ks, friction, l.fs[0][k], l.fs[1][k], l.fs[2][k]);
+        const double fsx = law.fsx, fsy = law.fsy, fsz = law.fsz, fn = law.fn;
 
         // contact_loads: f_j = fn n + fs, t_i = -arm_i n x f_j, t_j = -arm_j n x f_j.
         const double fx = fn * nx + fsx, fy = fn * ny + fsy, fz = fn * nz + fsz;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <string_view>
 
 #include "kinematics.h"
@@ -38,24 +39,47 @@ struct LinearContact {
         bool sliding;  ///< the shear force sits on the Coulomb limit
     };
 
+    /// One step of the law, on plain doubles: the one source of its arithmetic, run by
+    /// compute() for one contact and by the lane kernels (solver/contact_lanes.cpp,
+    /// bond_lanes.cpp) across contacts in a vectorised loop, where only flat records of
+    /// doubles vectorise. n and gap the contact's normal and gap, dus its shear displacement
+    /// increment, fs the stored shear force on body 2: rotated into the contact plane (as
+    /// rotate_into_plane), updated and held to the Coulomb limit; apart (gap > 0) the force and
+    /// the shear history are cleared. Each product and sum associates as Eigen's on a Vec3,
+    /// and selects stand for branches, so both callers get the same bits.
+    struct Step {
+        double fsx, fsy, fsz;  ///< the new shear force on body 2 [N]
+        double fn;             ///< normal force, compression positive [N]
+        double slides;         ///< 1: the shear force sits on the Coulomb limit, else 0
+    };
+    [[gnu::always_inline]] static Step step(double nx, double ny, double nz, double gap,
+                                            double dusx, double dusy, double dusz, double kn,
+                                            double ks, double friction, double fsx, double fsy,
+                                            double fsz) {
+        const bool touching = gap <= 0.0;
+        const double sdot = (fsx * nx + fsy * ny) + fsz * nz;
+        fsx = (fsx - sdot * nx) - ks * dusx;
+        fsy = (fsy - sdot * ny) - ks * dusy;
+        fsz = (fsz - sdot * nz) - ks * dusz;
+        const double fn = -kn * gap;
+        const double limit = friction * fn;
+        const double fs2 = (fsx * fsx + fsy * fsy) + fsz * fsz;
+        const bool slides = fs2 > limit * limit;
+        const double slip = limit / std::sqrt(fs2);  // used only where it slides
+        return {!touching ? 0.0 : slides ? fsx * slip : fsx,
+                !touching ? 0.0 : slides ? fsy * slip : fsy,
+                !touching ? 0.0 : slides ? fsz * slip : fsz, touching ? fn : 0.0,
+                !touching ? 0.0 : slides ? 1.0 : 0.0};
+    }
+
     /// Advance the contact over one step. `io_fs` is the stored shear force on body 2 [N]; on
     /// return it holds the new one. The force on body 2 is fn n + io_fs.
     static Force compute(const PairKinematics& k, const Stiffness& s, double friction,
                          Vec3& io_fs) {
-        if (k.gap > 0.0) {
-            io_fs.setZero();  // contact lost: the shear history goes with it
-            return {0.0, false};
-        }
-        rotate_into_plane(k.n, io_fs);
-        io_fs -= s.ks * k.dus;
-        const double fn = -s.kn * k.gap;
-        const double limit = friction * fn;
-        const double fs2 = io_fs.squaredNorm();
-        if (fs2 > limit * limit) {
-            io_fs *= limit / std::sqrt(fs2);
-            return {fn, true};
-        }
-        return {fn, false};
+        const Step r = step(k.n.x(), k.n.y(), k.n.z(), k.gap, k.dus.x(), k.dus.y(), k.dus.z(),
+                            s.kn, s.ks, friction, io_fs.x(), io_fs.y(), io_fs.z());
+        io_fs = Vec3(r.fsx, r.fsy, r.fsz);
+        return {r.fn, r.slides != 0.0};
     }
 
     /// Elastic energy stored in the contact [J].

@@ -10,6 +10,8 @@
 // The force of the bond on ball 2 is -Fn n + Fs, its moment on ball 2 is Mt n + Mb.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -70,14 +72,42 @@ struct ParallelBond {
         Vec3 mb;    ///< bending moment [N m]
     };
 
-    /// Incremental elastic update over one step (P&C 2004 eqs. 8-9).
+    /// The incremental elastic update over one step (P&C 2004 eqs. 8-9), on plain doubles:
+    /// the one source of its arithmetic, run by update() for one bond and by the lane kernel
+    /// (solver/bond_lanes.cpp) across bonds, as LinearContact::step is. The shear force and
+    /// bending moment are rotated into the contact plane (rotate_into_plane), then every force
+    /// and moment advances by the section's stiffness products (kn_b A, ks_b A, ks_b J, kn_b I)
+    /// times the step's increments.
+    struct Forces {
+        double fn, fsx, fsy, fsz, mt, mbx, mby, mbz;
+    };
+    [[gnu::always_inline]] static Forces step(double nx, double ny, double nz, double dun,
+                                              double dusx, double dusy, double dusz, double dtt,
+                                              double dtbx, double dtby, double dtbz,
+                                              double kn_area, double ks_area, double ks_polar,
+                                              double kn_inertia, double fn, double fsx,
+                                              double fsy, double fsz, double mt, double mbx,
+                                              double mby, double mbz) {
+        const double sdot = (fsx * nx + fsy * ny) + fsz * nz;
+        const double mdot = (mbx * nx + mby * ny) + mbz * nz;
+        return {fn + kn_area * dun,
+                (fsx - sdot * nx) - ks_area * dusx,
+                (fsy - sdot * ny) - ks_area * dusy,
+                (fsz - sdot * nz) - ks_area * dusz,
+                mt - ks_polar * dtt,
+                (mbx - mdot * nx) - kn_inertia * dtbx,
+                (mby - mdot * ny) - kn_inertia * dtby,
+                (mbz - mdot * nz) - kn_inertia * dtbz};
+    }
+
+    /// Incremental elastic update over one step (step()).
     static void update(const PairKinematics& k, const Section& s, State& io) {
-        rotate_into_plane(k.n, io.fs);
-        rotate_into_plane(k.n, io.mb);
-        io.fn += s.kn * s.area * k.dun;
-        io.fs -= (s.ks * s.area) * k.dus;
-        io.mt -= s.ks * s.polar * k.dtheta_t;
-        io.mb -= (s.kn * s.inertia) * k.dtheta_b;
+        const Forces r = step(k.n.x(), k.n.y(), k.n.z(), k.dun, k.dus.x(), k.dus.y(), k.dus.z(),
+                              k.dtheta_t, k.dtheta_b.x(), k.dtheta_b.y(), k.dtheta_b.z(),
+                              s.kn * s.area, s.ks * s.area, s.ks * s.polar, s.kn * s.inertia,
+                              io.fn, io.fs.x(), io.fs.y(), io.fs.z(), io.mt, io.mb.x(),
+                              io.mb.y(), io.mb.z());
+        io = {r.fn, Vec3(r.fsx, r.fsy, r.fsz), r.mt, Vec3(r.mbx, r.mby, r.mbz)};
     }
 
     struct Stress {
