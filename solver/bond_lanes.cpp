@@ -1,7 +1,7 @@
-// See bond_lanes.h. The pair's linear contact and the bond's update are the scalar laws' own
-// arithmetic (LinearContact::step, ParallelBond::step); the geometry, the failure test and the
-// pair's assembly are written as the scalar ones associate, since bitwise agreement depends on
-// the order of operations. Branch-free: | and & rather than || and &&, and selects rather than
+// See bond_lanes.h. The pair's geometry, its linear contact and the bond's update are the scalar
+// forms' own arithmetic (pair_values, LinearContact::step, ParallelBond::step); the failure test
+// and the pair's assembly are written as the scalar ones associate, since bitwise agreement
+// depends on the order of operations. Branch-free: | and & rather than || and &&, and selects rather than
 // ifs, or the loop would not vectorise (the values are the same).
 #include "bond_lanes.h"
 
@@ -35,17 +35,13 @@ template <bool kUniform>
         const double lin_kn = kUniform ? u.lin_kn : l.lin_kn[k];
         const double lin_ks = kUniform ? u.lin_ks : l.lin_ks[k];
 
-        // ball_pair_geometry (pair_geometry.h).
+        // The pair's geometry (pair_values, pair_geometry.h).
         const double ri = kUniform ? u.ri : l.ri[k], rj = kUniform ? u.rj : l.rj[k];
         const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
         const double d2 = g.d2, nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
         const double arm_i = g.arm_i, arm_j = g.arm_j, dun = g.dun;
         const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;
-        const double wix = l.wi[0][k], wiy = l.wi[1][k], wiz = l.wi[2][k];
-        const double wjx = l.wj[0][k], wjy = l.wj[1][k], wjz = l.wj[2][k];
-        const double thx = (wjx - wix) * dt, thy = (wjy - wiy) * dt, thz = (wjz - wiz) * dt;
-        const double dtt = dot3(thx, thy, thz, nx, ny, nz);
-        const double dtbx = thx - dtt * nx, dtby = thy - dtt * ny, dtbz = thz - dtt * nz;
+        const double dtt = g.dtt, dtbx = g.dtbx, dtby = g.dtby, dtbz = g.dtbz;
 
         // The pair's linear contact (LinearContact::step), which acts only when the balls touch
         // (gap <= 0).

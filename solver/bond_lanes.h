@@ -5,11 +5,11 @@
 // the ball arrays in place instead (indexed loads in the loop) measured 1.3x slower. The bonds'
 // own forces are stored in lane layout (BondForceBlock) and updated where they lie.
 //
-// The pair's linear contact and the bond's update run the scalar laws' own arithmetic
-// (LinearContact::step, ParallelBond::step, on plain doubles); the pair geometry and the failure
-// test mirror theirs (pair_geometry.h, ParallelBond::check) operation for operation: each sum and
-// product in the same order, no fused multiply-add, branches turned into selects. So a lane
-// gives bitwise the scalar result, whatever SIMD width the machine has.
+// The pair geometry, the pair's linear contact and the bond's update run the scalar forms' own
+// arithmetic (pair_values, LinearContact::step, ParallelBond::step, on plain doubles); the
+// failure test mirrors ParallelBond::check operation for operation: each sum and product in the
+// same order, no fused multiply-add, branches turned into selects. So a lane gives bitwise the
+// scalar result, whatever SIMD width the machine has.
 // tests/solver/bond_lanes_test.cpp holds the two to each other bit for bit; the step benchmark
 // prints a state hash.
 #pragma once

@@ -10,8 +10,6 @@
 namespace fragkit {
 namespace {
 
-using lane::dot3;
-
 template <bool kUniform>
 [[gnu::always_inline]] inline void lanes(ContactLanes& l, const ContactLaneConstants& c) {
     const double dt = c.dt, friction = c.params.friction;
@@ -26,7 +24,7 @@ template <bool kUniform>
         const double kn = kUniform ? u_kn : kn_mixed;
         const double ks = kUniform ? u_ks : kn_mixed / ratio;
 
-        // ball_pair_geometry (pair_geometry.h), less the rotation increments nothing here uses.
+        // The pair's geometry (pair_values, pair_geometry.h; the rotation increments go unused).
         const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
         const double nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
         const double arm_i = g.arm_i, arm_j = g.arm_j;

@@ -7,11 +7,11 @@
 // scalar loop's early exit, bit for bit), so the lanes never do work for the many candidates of
 // a bonded grain that are merely within the skin.
 //
-// The law is the scalar law's own arithmetic (LinearContact::step, on plain doubles); the pair
-// geometry, the stiffness and the torques mirror theirs (ball_pair_geometry in pair_geometry.h,
-// LinearContact::stiffness) operation for operation: each sum and product in the same order, no
-// fused multiply-add, branches turned into selects. tests/solver/contact_lanes_test.cpp holds
-// the two to each other bit for bit.
+// The pair geometry and the law are the scalar forms' own arithmetic (pair_values in
+// pair_geometry.h, LinearContact::step, on plain doubles); the stiffness and the torques mirror
+// theirs (LinearContact::stiffness) operation for operation: each sum and product in the same
+// order, no fused multiply-add, branches turned into selects. tests/solver/contact_lanes_test.cpp
+// holds the two to each other bit for bit.
 #pragma once
 
 #include "isa.h"
