@@ -1,8 +1,8 @@
 // See bond_lanes.h. The pair's geometry, its linear contact and the bond's update are the scalar
 // forms' own arithmetic (pair_values, LinearContact::step, ParallelBond::step); the failure test
 // and the pair's assembly are written as the scalar ones associate, since bitwise agreement
-// depends on the order of operations. Branch-free: | and & rather than || and &&, and selects rather than
-// ifs, or the loop would not vectorise (the values are the same).
+// depends on the order of operations. Branch-free: | and & rather than || and &&, and selects
+// rather than ifs, or the loop would not vectorise (the values are the same).
 #include "bond_lanes.h"
 
 #include <algorithm>
@@ -37,7 +37,7 @@ template <bool kUniform>
 
         // The pair's geometry (pair_values, pair_geometry.h).
         const double ri = kUniform ? u.ri : l.ri[k], rj = kUniform ? u.rj : l.rj[k];
-        const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
+        const PairValues g = lane::geometry(l, k, ri, rj, dt);
         const double d2 = g.d2, nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
         const double arm_i = g.arm_i, arm_j = g.arm_j, dun = g.dun;
         const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;

@@ -1,5 +1,6 @@
-// See contact_lanes.h. The law is LinearContact::step, the scalar law's own arithmetic; the
-// geometry is written as the scalar one associates (lane_geometry.h).
+// See contact_lanes.h. The geometry and the law are the scalar forms' own arithmetic
+// (pair_values, LinearContact::step); the stiffness and the torques are written as the scalar
+// ones associate.
 #include "contact_lanes.h"
 
 #include <cmath>
@@ -25,7 +26,7 @@ template <bool kUniform>
         const double ks = kUniform ? u_ks : kn_mixed / ratio;
 
         // The pair's geometry (pair_values, pair_geometry.h; the rotation increments go unused).
-        const lane::Geometry g = lane::geometry(l, k, ri, rj, dt);
+        const PairValues g = lane::geometry(l, k, ri, rj, dt);
         const double nx = g.nx, ny = g.ny, nz = g.nz, gap = g.gap;
         const double arm_i = g.arm_i, arm_j = g.arm_j;
         const double dusx = g.dusx, dusy = g.dusy, dusz = g.dusz;

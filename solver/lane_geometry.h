@@ -12,8 +12,6 @@ inline double dot3(double ax, double ay, double az, double bx, double by, double
     return (ax * bx + ay * by) + az * bz;
 }
 
-using Geometry = PairValues;
-
 /// Stage balls i and j's position, velocity and angular velocity (3 per ball, as Eigen's 3xN
 /// matrices lay them out) into lane k. `L` has xi, xj, vi, vj, wi, wj [3][width] arrays
 /// (BondLanes, ContactLanes).
@@ -29,8 +27,8 @@ template <class L>
 
 /// Lane k's geometry (pair_values); `L` as for stage_motion.
 template <class L>
-[[gnu::always_inline]] inline Geometry geometry(const L& l, int k, double ri, double rj,
-                                                double dt) {
+[[gnu::always_inline]] inline PairValues geometry(const L& l, int k, double ri, double rj,
+                                                  double dt) {
     return pair_values(l.xi[0][k], l.xi[1][k], l.xi[2][k], l.xj[0][k], l.xj[1][k], l.xj[2][k],
                        l.vi[0][k], l.vi[1][k], l.vi[2][k], l.vj[0][k], l.vj[1][k], l.vj[2][k],
                        l.wi[0][k], l.wi[1][k], l.wi[2][k], l.wj[0][k], l.wj[1][k], l.wj[2][k],

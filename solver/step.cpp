@@ -44,6 +44,32 @@ void gather_pairs(const Incidence& inc, int b, bool reversed, AsJ as_j, AsI as_i
     }
 }
 
+// Lane k of a pair kernel's loads (`L` has f, ti, tj [3][width] arrays: BondLoadBlock,
+// ContactLanes) as one record, for ball_sums and the diagnostics.
+template <class L>
+[[gnu::always_inline]] inline void store_load(const L& l, int k, PairLoad& out) {
+    for (int d = 0; d < 3; ++d) {
+        out.f_j[d] = l.f[d][k];
+        out.t_i[d] = l.ti[d][k];
+        out.t_j[d] = l.tj[d][k];
+    }
+}
+
+// Lane k's loads added to the sums of its balls: i gets -f_j and t_i, j gets f_j and t_j (as
+// ball_sums adds them from the records).
+template <class L>
+[[gnu::always_inline]] inline void add_load(const L& l, int k, int i, int j, double* ball_f,
+                                            double* ball_t) {
+    for (int d = 0; d < 3; ++d) {
+        ball_f[3 * i + d] -= l.f[d][k];
+        ball_t[3 * i + d] += l.ti[d][k];
+    }
+    for (int d = 0; d < 3; ++d) {
+        ball_f[3 * j + d] += l.f[d][k];
+        ball_t[3 * j + d] += l.tj[d][k];
+    }
+}
+
 }  // namespace
 
 std::uint32_t Simulation::advance(long steps) {
@@ -224,29 +250,12 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
         }
         const bool any_fails = compute_bond_lanes(lanes, constants);
         if (store)
-            for (int k = 0; k < lanes.count; ++k) {
-                PairLoad& out = stored[b0 + k];
-                for (int d = 0; d < 3; ++d) {
-                    out.f_j[d] = scratch.f[d][k];
-                    out.t_i[d] = scratch.ti[d][k];
-                    out.t_j[d] = scratch.tj[d][k];
-                }
-            }
-        if (sum) {
-            // Ball i gets -f_j and t_i, ball j gets f_j and t_j (ball_sums adds the same).
+            for (int k = 0; k < lanes.count; ++k) store_load(scratch, k, stored[b0 + k]);
+        if (sum)
             for (int r = 0; r < lanes.count; ++r) {
                 const int k = reversed ? lanes.count - 1 - r : r;
-                const int b = b0 + k, i = bi[b], j = bj[b];
-                for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * i + d] -= scratch.f[d][k];
-                    ball_t[3 * i + d] += scratch.ti[d][k];
-                }
-                for (int d = 0; d < 3; ++d) {
-                    ball_f[3 * j + d] += scratch.f[d][k];
-                    ball_t[3 * j + d] += scratch.tj[d][k];
-                }
+                add_load(scratch, k, bi[b0 + k], bj[b0 + k], ball_f, ball_t);
             }
-        }
         if (!any_fails) continue;
         for (int k = 0; k < lanes.count; ++k) {
             if (lanes.verdict[k] == 0.0) continue;
@@ -336,23 +345,8 @@ void Simulation::contact_forces(int c_lo, int c_hi, bool sum, std::vector<int>& 
             const int c = index[k], i = ci[c], j = cj[c];
             for (int d = 0; d < 3; ++d) fs[3 * c + d] = lanes.fs[d][k];
             fn[c] = lanes.fn[k];
-            if (store) {
-                PairLoad& out = contact_load_[c];
-                for (int d = 0; d < 3; ++d) {
-                    out.f_j[d] = lanes.f[d][k];
-                    out.t_i[d] = lanes.ti[d][k];
-                    out.t_j[d] = lanes.tj[d][k];
-                }
-            }
-            if (!sum) continue;
-            for (int d = 0; d < 3; ++d) {
-                ball_f[3 * i + d] -= lanes.f[d][k];
-                ball_t[3 * i + d] += lanes.ti[d][k];
-            }
-            for (int d = 0; d < 3; ++d) {
-                ball_f[3 * j + d] += lanes.f[d][k];
-                ball_t[3 * j + d] += lanes.tj[d][k];
-            }
+            if (store) store_load(lanes, k, contact_load_[c]);
+            if (sum) add_load(lanes, k, i, j, ball_f, ball_t);
         }
     }
 }
