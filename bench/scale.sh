@@ -16,7 +16,7 @@ sizes=("$@")
 commit=$(git rev-parse --short HEAD)
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | awk '{print $1, $2}')"
 csv=bench/results/scale.csv
-cols="grain balls bonds diameter_mm packing_s packing_cycles packing_settled packing_cached bonding_s peak_rss_bytes_per_ball ball_steps_per_s_per_core_1t ball_steps_per_s_per_core_2t bond_steps_per_s_per_core_1t bond_steps_per_s_per_core_2t history_bytes_per_snapshot snapshot_write_s history_bytes_specimen"
+cols="grain balls bonds diameter_mm packing_s packing_cycles packing_settled packing_cached bonding_s peak_rss_bytes_per_ball ball_steps_per_s_per_core_1t ball_steps_per_s_per_core_2t bond_steps_per_s_per_core_1t bond_steps_per_s_per_core_2t history_bytes_per_snapshot snapshot_write_s snapshot_carry_s history_bytes_specimen"
 [ -s "$csv" ] || echo "date,commit,machine,$(echo $cols | tr ' ' ','),command" > "$csv"
 for d in "${sizes[@]}"; do
   D=$(awk "BEGIN{print $d/1000}")

@@ -1,7 +1,7 @@
 // How the cost grows with the grain (issue 30, item 4): one grain of the reference ball size
 // (3 mm) in a cylinder of diameter = height = D, packed as every run packs it; its packing time,
 // peak memory per ball, ball-steps and bond-steps per second per core at 1 and 2 threads, and
-// the history's size and write time per snapshot. One size per process, so that the peak
+// the history's size per snapshot, its write time, and what it adds to each later flush. One size per process, so that the peak
 // memory is that size's alone; bench/scale.sh runs the sizes and records them.
 //
 //   fragkit_bench_scale --diameter D_m [--steps N] [--repeats K] [--cache DIR] [--lattice]
@@ -171,8 +171,10 @@ int main(int argc, char** argv) {
     s.intact.assign(h.bond_i.size(), 1);
     s.wall_points = Eigen::Matrix3Xd::Zero(3, 2);
     const fs::path file = fs::temp_directory_path() / ("fragkit_scale_" + std::to_string(nb) + ".h5");
-    // One snapshot and five: a flush rewrites the whole file (history.h), so a snapshot's cost
-    // is its bytes and its share of every later flush.
+    // A history of one snapshot and one of five, each written whole from memory
+    // (write_history): the difference is a snapshot's bytes and its encoding time. Then a run's
+    // writer (HistoryWriter) flushing after each of five snapshots, each flush carrying the
+    // earlier ones over from the file before it.
     double size[2], write_s[2];
     constexpr int kMore = 5;
     for (int n : {1, kMore}) {
@@ -182,13 +184,31 @@ int main(int argc, char** argv) {
         write_s[n == 1 ? 0 : 1] = seconds_since(t0);
         size[n == 1 ? 0 : 1] = static_cast<double>(fs::file_size(file));
     }
+    // The second flush carries one snapshot over and the last four: the difference over three
+    // is one snapshot's carrying cost (the first flush also creates the file). Median of three.
+    std::vector<double> carry_s;
+    for (int rep = 0; rep < 3; ++rep) {
+        h.snapshots.clear();
+        fs::remove(file);
+        HistoryWriter w(file.string(), h);
+        double flush_s[kMore];
+        for (int q = 0; q < kMore; ++q) {
+            w.history().snapshots.push_back(s);
+            const auto t0 = Clock::now();
+            w.flush();
+            flush_s[q] = seconds_since(t0);
+        }
+        carry_s.push_back((flush_s[kMore - 1] - flush_s[1]) / (kMore - 2));
+    }
+    std::sort(carry_s.begin(), carry_s.end());
     fs::remove(file);
     std::printf("grain=%s balls=%d bonds=%d diameter_mm=%.0f packing_s=%.1f packing_cycles=%ld packing_settled=%d packing_cached=%d bonding_s=%.2f "
                 "peak_rss_bytes_per_ball=%.0f ball_steps_per_s_per_core_1t=%.4g ball_steps_per_s_per_core_2t=%.4g "
                 "bond_steps_per_s_per_core_1t=%.4g bond_steps_per_s_per_core_2t=%.4g "
-                "history_bytes_per_snapshot=%.0f snapshot_write_s=%.3f history_bytes_specimen=%.0f\n",
+                "history_bytes_per_snapshot=%.0f snapshot_write_s=%.3f snapshot_carry_s=%.3f history_bytes_specimen=%.0f\n",
                 use_lattice ? "lattice" : "packed", nb, nbond, diameter * 1e3, k.seconds, k.cycles, k.settled, k.cached ? 1 : 0, bond_seconds, peak_rss_bytes() / nb,
                 ball_rate[0], ball_rate[1], bond_rate[0], bond_rate[1], (size[1] - size[0]) / (kMore - 1),
-                (write_s[1] - write_s[0]) / (kMore - 1), size[0] - (size[1] - size[0]) / (kMore - 1));
+                (write_s[1] - write_s[0]) / (kMore - 1), carry_s[1],
+                size[0] - (size[1] - size[0]) / (kMore - 1));
     return 0;
 }

@@ -7,7 +7,7 @@
     results_table.py criteria REPORT/results.csv [--into FILE --marker NAME]
     results_table.py modes TEST_OUTPUT [--into FILE --marker NAME]   (scripts/modes-table.sh)
     results_table.py perf bench/results/figures.csv [--into FILE --marker NAME]
-    results_table.py seeds REPORT/results.json [--into FILE --marker NAME]   (a study with --seeds K)
+    results_table.py seeds REPORT/results.json [--runs REPORT/results.csv] [--into FILE --marker NAME]
     results_table.py cluster bench/results/cluster.csv [--into FILE --marker NAME]   (bench/cluster.sh)
     results_table.py scale bench/results/scale.csv [--into FILE --marker NAME]   (bench/scale.sh)
 
@@ -47,9 +47,20 @@ def rows_of(path):
     return {r["case"]: r for r in rows}
 
 
+def base_of(name):
+    """A study run's configuration and seed: "four90_plate_seed2" -> ("four90_plate", 2); a
+    name without a seed suffix (a one-packing study) is seed 0."""
+    m = re.fullmatch(r"(.+)_seed(\d+)", name)
+    return (m.group(1), int(m.group(2))) if m else (name, 0)
+
+
 def ordered(names):
-    known = [n for n in ORDER if n in names]
-    return known + sorted(n for n in names if n not in ORDER)
+    """The study's configurations in mission.md's order, each one's seeds in turn; other names
+    after them, sorted."""
+    def key(n):
+        base, seed = base_of(n)
+        return (ORDER.index(base) if base in ORDER else len(ORDER), "" if base in ORDER else base, seed)
+    return sorted(names, key=key)
 
 
 def stop(r):
@@ -82,10 +93,11 @@ def friction_table(folder, study):
         m = re.fullmatch(r"(.+)_mu([0-9.]+)", name)
         if m:
             by.setdefault(m.group(1), {})[m.group(2)] = r
-    if study:
+    if study:  # the study's own runs on the packing the friction cases use (seed 1)
         for name, r in rows_of(study).items():
-            if name in by:
-                by[name].setdefault("0.5", r)
+            base, seed = base_of(name)
+            if base in by and seed in (0, 1):
+                by[base].setdefault("0.5", r)
     out = ["| case | wall friction | how it ended | peak (kN) | travel at peak (mm) | "
            "drift at peak (mm) | largest drift before the drop (mm) | main fragments | crack mode |",
            "|---|---|---|---|---|---|---|---|---|"]
@@ -158,10 +170,19 @@ def perf_table(figures):
     return "\n".join(out)
 
 
-def seeds_table(results):
-    """Each configuration over its packing seeds (results.json 'statistics'), then the findings."""
+def seeds_table(results, runs=None):
+    """Each configuration over its packing seeds (results.json 'statistics'), then the findings.
+    With RUNS (the study's results.csv), also how each configuration's runs ended and the
+    largest drift of the grain at a peak: a strength is only one where the grain stayed put."""
     j = json.load(open(results))
     stats = j["statistics"]
+    ended, drift = {}, {}
+    if runs:
+        for name, r in rows_of(runs).items():
+            base = base_of(name)[0]
+            ended.setdefault(base, {}).setdefault(stop(r), 0)
+            ended[base][stop(r)] += 1
+            drift[base] = max(drift.get(base, 0.0), float(r["drift_at_peak_mm"]))
 
     def spread(v, fmt):
         if v["n"] == 0:
@@ -169,14 +190,19 @@ def seeds_table(results):
         lo, hi = v["mean"] - v["ci95_half_width"], v["mean"] + v["ci95_half_width"]
         return f"{v['mean']:{fmt}} ± {v['sd']:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
 
-    out = [f"| case | seeds (broke) | peak (kN) | travel at peak (mm) | main fragments | crack modes |",
-           "|---|---|---|---|---|---|"]
+    extra = " how they ended | largest drift at peak (mm) |" if runs else ""
+    out = [f"| case | seeds (broke) | peak (kN) | travel at peak (mm) | main fragments | crack modes |{extra}",
+           "|---|---|---|---|---|---|" + ("---|---|" if runs else "")]
     for n in ordered(stats):
         s = stats[n]
         modes = ", ".join(f"{m} {round(share * s['seeds'])}/{s['seeds']}"
                           for m, share in sorted(s["crack_mode_shares"].items(), key=lambda kv: -kv[1]))
-        out.append(f"| {n} | {s['seeds']} ({s['broke']}) | {spread(s['peak_load_kN'], '.2f')} | "
-                   f"{spread(s['travel_at_peak_mm'], '.3f')} | {spread(s['main_fragments'], '.1f')} | {modes} |")
+        row = (f"| {n} | {s['seeds']} ({s['broke']}) | {spread(s['peak_load_kN'], '.2f')} | "
+               f"{spread(s['travel_at_peak_mm'], '.3f')} | {spread(s['main_fragments'], '.1f')} | {modes} |")
+        if runs:
+            how = ", ".join(f"{k} {v}" for k, v in sorted(ended.get(n, {}).items(), key=lambda kv: -kv[1]))
+            row += f" {how} | {drift.get(n, float('nan')):.2f} |"
+        out.append(row)
     out.append("")
     out += [f"- {f}" for f in j["findings"]]
     return "\n".join(out)
@@ -206,8 +232,8 @@ def scale_table(figures):
     latest = {}
     for r in rows:
         latest[(r["grain"], int(r["balls"]))] = r
-    out = ["| grain | balls | bonds | packing (s, cycles) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | ball-steps/s/core, 2 threads | history per snapshot (MB) | writing one (s) | measured |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| grain | balls | bonds | packing (s, cycles) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | ball-steps/s/core, 2 threads | history per snapshot (MB) | writing one (s) | carrying one to a later flush (s) | measured |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for grain in ("packed", "lattice"):
         sizes = sorted(n for g, n in latest if g == grain)
         if not sizes:
@@ -217,11 +243,12 @@ def scale_table(figures):
             r = latest[(grain, n)]
             rate = float(r["ball_steps_per_s_per_core_1t"])
             settled = {"1": "", "0": ", not settled", "": ""}[r.get("packing_settled", "")]
+            carry = f"{max(0.0, float(r['snapshot_carry_s'])):.3f}" if r.get("snapshot_carry_s") else "-"
             packing = f"{float(r['packing_s']):.1f} s, {int(r['packing_cycles']):,}{settled}" if grain == "packed" else "-"
             out.append(f"| {grain} | {n:,} | {int(r['bonds']):,} | {packing} | {float(r['peak_rss_bytes_per_ball']):.0f} | "
                        f"{rate / 1e6:.2f} M | {base / rate:.2f} | {float(r['bond_steps_per_s_per_core_1t']) / 1e6:.1f} M | "
                        f"{float(r['ball_steps_per_s_per_core_2t']) / 1e6:.2f} M | {float(r['history_bytes_per_snapshot']) / 1e6:.2f} | "
-                       f"{max(0.0, float(r['snapshot_write_s'])):.3f} | {r['date']}, {r['commit']} |")
+                       f"{max(0.0, float(r['snapshot_write_s'])):.3f} | {carry} | {r['date']}, {r['commit']} |")
     return "\n".join(out)
 
 
@@ -230,6 +257,7 @@ def main():
     ap.add_argument("kind", choices=["study", "friction", "peer", "criteria", "modes", "perf", "seeds", "cluster", "scale"])
     ap.add_argument("source")
     ap.add_argument("--study", help="friction: the study's results.csv, for the mu = 0.5 rows")
+    ap.add_argument("--runs", help="seeds: the study's results.csv, for how the runs ended")
     ap.add_argument("--into")
     ap.add_argument("--marker")
     a = ap.parse_args()
@@ -239,7 +267,7 @@ def main():
              "criteria": lambda: criteria_table(a.source),
              "modes": lambda: modes_table(a.source),
              "perf": lambda: perf_table(a.source),
-             "seeds": lambda: seeds_table(a.source),
+             "seeds": lambda: seeds_table(a.source, a.runs),
              "cluster": lambda: cluster_table(a.source),
              "scale": lambda: scale_table(a.source)}[a.kind]()
     if not a.into:

@@ -275,7 +275,28 @@ void write_material(const Writer& w, hid_t g, const History& h) {
     w.attr(g, "damping", h.damping);
 }
 
-void write_file(const History& h, const std::string& path) {
+void write_snapshot(const Writer& w, hid_t g, const char* name, const Snapshot& s) {
+    Handle sg(w.group(g, name), H5Gclose);
+    w.attr_str(sg, "label", s.label);
+    w.attr_int(sg, "step", s.step);
+    w.attr(sg, "time", s.time);
+    w.attr(sg, "load", s.load);
+    w.attr(sg, "travel", s.travel);
+    w.matrix3(sg, "x", s.x);
+    w.column(sg, "intact", H5T_NATIVE_UCHAR, s.intact);
+    w.matrix3(sg, "wall_points", s.wall_points);
+    w.column(sg, "contact_wall", H5T_NATIVE_INT, s.contact_wall);
+    w.column(sg, "contact_ball", H5T_NATIVE_INT, s.contact_ball);
+    w.matrix3(sg, "contact_point", s.contact_point);
+    w.matrix3(sg, "contact_force", s.contact_force);
+}
+
+// The history into a new file at `path`: h's snapshots, then `provisional` when given. The
+// first `carried` snapshots are copied, group and checksums as they are, from the complete
+// history at `carry_from` (where the same index holds the same snapshot: a history's snapshots
+// only grow at the end, and a provisional one is always last).
+void write_file(const History& h, const Snapshot* provisional, const std::string& path,
+                const std::string& carry_from, std::size_t carried) {
     Writer w{path};
     // Format 1.8 and later: superblock version 2 and version 2 object headers, whose metadata
     // HDF5 checksums and verifies on reading, so a corrupted header is an error instead of
@@ -356,24 +377,22 @@ void write_file(const History& h, const std::string& path) {
     }
     {
         Handle g(w.group(file, "snapshots"), H5Gclose);
-        w.attr_int(g, "count", static_cast<long long>(h.snapshots.size()));
-        for (std::size_t k = 0; k < h.snapshots.size(); ++k) {
-            const Snapshot& s = h.snapshots[k];
+        const std::size_t count = h.snapshots.size() + (provisional ? 1 : 0);
+        w.attr_int(g, "count", static_cast<long long>(count));
+        Handle from(carried > 0 ? H5Fopen(carry_from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : H5I_INVALID_HID,
+                    H5Fclose);
+        if (carried > 0 && !from.ok())
+            w.fail("cannot open the last flushed history " + carry_from + " to carry its snapshots over");
+        for (std::size_t k = 0; k < count; ++k) {
             char name[32];
             std::snprintf(name, sizeof name, "%04zu", k);
-            Handle sg(w.group(g, name), H5Gclose);
-            w.attr_str(sg, "label", s.label);
-            w.attr_int(sg, "step", s.step);
-            w.attr(sg, "time", s.time);
-            w.attr(sg, "load", s.load);
-            w.attr(sg, "travel", s.travel);
-            w.matrix3(sg, "x", s.x);
-            w.column(sg, "intact", H5T_NATIVE_UCHAR, s.intact);
-            w.matrix3(sg, "wall_points", s.wall_points);
-            w.column(sg, "contact_wall", H5T_NATIVE_INT, s.contact_wall);
-            w.column(sg, "contact_ball", H5T_NATIVE_INT, s.contact_ball);
-            w.matrix3(sg, "contact_point", s.contact_point);
-            w.matrix3(sg, "contact_force", s.contact_force);
+            if (k < carried) {
+                const std::string src = std::string("/snapshots/") + name;
+                if (H5Ocopy(from, src.c_str(), g, name, H5P_DEFAULT, H5P_DEFAULT) < 0)
+                    w.fail("cannot copy snapshot " + std::string(name) + " from " + carry_from);
+            } else {
+                write_snapshot(w, g, name, k < h.snapshots.size() ? h.snapshots[k] : *provisional);
+            }
         }
     }
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) w.fail("flush failed");
@@ -529,13 +548,37 @@ const Snapshot* History::snapshot(const std::string& label) const {
     return found;
 }
 
-void write_history(const History& h, const std::string& path) {
+namespace {
+
+// Write to PATH.tmp, then rename it over PATH (atomic: PATH is always a whole history).
+void write_atomically(const History& h, const Snapshot* provisional, const std::string& path,
+                      std::size_t carried) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as exceptions
     const std::string tmp = path + ".tmp";
-    write_file(h, tmp);
+    write_file(h, provisional, tmp, path, carried);
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) throw HistoryError(path + ": cannot replace the history: " + ec.message());
+}
+
+}  // namespace
+
+void write_history(const History& h, const std::string& path) { write_atomically(h, nullptr, path, 0); }
+
+void HistoryWriter::flush(const Snapshot* provisional) {
+    write_atomically(h_, provisional, path_, on_disk_);
+    // What the file now holds leaves memory; the label and the scalars stay for lookups.
+    for (std::size_t k = on_disk_; k < h_.snapshots.size(); ++k) {
+        Snapshot& s = h_.snapshots[k];
+        s.x = Eigen::Matrix3Xd();
+        s.wall_points = Eigen::Matrix3Xd();
+        s.contact_point = Eigen::Matrix3Xd();
+        s.contact_force = Eigen::Matrix3Xd();
+        std::vector<std::uint8_t>().swap(s.intact);
+        std::vector<int>().swap(s.contact_wall);
+        std::vector<int>().swap(s.contact_ball);
+    }
+    on_disk_ = h_.snapshots.size();
 }
 
 History read_history(const std::string& path) {

@@ -2,10 +2,13 @@
 // documented in docs/history-format.md. This module is its only owner: the run writes through
 // HistoryWriter, analysis and render read through read_history().
 //
-// Crash safety: the writer holds the history in memory and each flush writes a complete file
-// beside the target, then renames it over the target. A rename is atomic, so a run killed at
-// any instant leaves the file of its last flush, whole and readable (HDF5's own appends give
-// no such guarantee without SWMR, which h5py and h5dump cannot read after a crash).
+// Crash safety: each flush writes a complete file beside the target, then renames it over the
+// target. A rename is atomic, so a run killed at any instant leaves the file of its last flush,
+// whole and readable (HDF5's own appends give no such guarantee without SWMR, which h5py and
+// h5dump cannot read after a crash, and under which no group can be added). The writer keeps
+// the series and events in memory; a snapshot's arrays leave memory once a flush has written
+// them, and later flushes copy them from the last file (HDF5's object copy, no re-encoding), so
+// a run's memory does not grow with its snapshots.
 #pragma once
 
 #include <array>
@@ -141,17 +144,24 @@ void write_history(const History& h, const std::string& path);
 /// complete history of a supported format version.
 History read_history(const std::string& path);
 
-/// Incremental writing for a run: keeps the history and rewrites the file on flush().
+/// Incremental writing for a run. The run appends to history()'s series, events and snapshots;
+/// flush() writes the file. Once written, a snapshot keeps only its label, step, time, load and
+/// travel in memory: its arrays are copied from the last file by the next flush.
 class HistoryWriter {
 public:
     HistoryWriter(std::string path, History header) : path_(std::move(path)), h_(std::move(header)) {}
     History& history() { return h_; }
-    void flush() { write_history(h_, path_); }
+    /// Write the file atomically: the history, then `provisional` (when given) as one more
+    /// snapshot that is not kept (the best peak so far, replaced by a later one).
+    void flush(const Snapshot* provisional = nullptr);
     const std::string& path() const { return path_; }
+    /// Leading snapshots whose arrays are in the file only.
+    std::size_t snapshots_on_disk() const { return on_disk_; }
 
 private:
     std::string path_;
     History h_;
+    std::size_t on_disk_ = 0;
 };
 
 }  // namespace fragkit

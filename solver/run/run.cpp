@@ -410,13 +410,7 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     // A flush writes the best peak so far too, so that a killed run still has one.
     auto flush = [&] {
         const auto started = Clock::now();
-        if (loop.have_peak) {
-            hist.snapshots.push_back(peak_snapshot);
-            writer->flush();
-            hist.snapshots.pop_back();
-        } else {
-            writer->flush();
-        }
+        writer->flush(loop.have_peak ? &peak_snapshot : nullptr);
         flush_seconds = since(started);
         last_flush = Clock::now();
     };

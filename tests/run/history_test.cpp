@@ -117,6 +117,60 @@ TEST(History, RoundTripKeepsEverything) {
     EXPECT_EQ(r.snapshot("end"), nullptr);
 }
 
+void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {
+    EXPECT_EQ(a.label, b.label);
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_EQ(a.load, b.load);
+    EXPECT_EQ(a.x, b.x);  // bitwise
+    EXPECT_EQ(a.intact, b.intact);
+    EXPECT_EQ(a.wall_points, b.wall_points);
+    EXPECT_EQ(a.contact_ball, b.contact_ball);
+    EXPECT_EQ(a.contact_force, b.contact_force);
+}
+
+// A run's writer: snapshots flushed once leave memory and are carried over from the last
+// file by later flushes; a provisional snapshot (the best peak so far) is written last and not
+// kept. Every file reads as the whole history so far, bit for bit.
+TEST(History, TheWriterKeepsOnlyUnwrittenSnapshotsInMemory) {
+    const std::string path = temp_path("writer.h5");
+    fs::remove(path);
+    History full = planted_history();
+    full.snapshots.clear();
+    HistoryWriter w(path, full);
+    auto snapshot = [&](const char* label, int k) {
+        Snapshot s = planted_history().snapshots[0];
+        s.label = label;
+        s.step = 1000 + k;
+        s.x = full.x0 * (1 + 0.01 * k);
+        s.intact = {1, static_cast<std::uint8_t>(k % 2), 1};
+        return s;
+    };
+    for (int k = 0; k < 4; ++k) {
+        const Snapshot s = snapshot(k == 0 ? "start" : "interval", k);
+        full.snapshots.push_back(s);
+        w.history().snapshots.push_back(s);
+        const Snapshot peak = snapshot("peak", 100 + k);
+        w.flush(k % 2 ? &peak : nullptr);
+        EXPECT_EQ(w.snapshots_on_disk(), static_cast<std::size_t>(k + 1));
+        EXPECT_EQ(w.history().snapshots.back().x.size(), 0);      // its arrays left memory,
+        EXPECT_EQ(w.history().snapshots.back().label, s.label);  // its label did not
+        EXPECT_EQ(w.history().snapshots.back().step, s.step);
+        const History r = read_history(path);
+        ASSERT_EQ(r.snapshots.size(), static_cast<std::size_t>(k + 1 + k % 2));
+        for (int q = 0; q <= k; ++q) expect_same_snapshot(r.snapshots[q], full.snapshots[q]);
+        if (k % 2) expect_same_snapshot(r.snapshots.back(), peak);
+        EXPECT_EQ(r.x0, full.x0);
+    }
+    // A history whose last file is gone cannot carry its snapshots over: said, not guessed.
+    fs::remove(path);
+    try {
+        w.flush();
+        ADD_FAILURE() << "flushed without the snapshots it no longer holds";
+    } catch (const HistoryError& e) {
+        EXPECT_NE(std::string(e.what()).find("to carry its snapshots over"), std::string::npos) << e.what();
+    }
+}
+
 std::string read_error(const std::string& path) {
     try {
         read_history(path);
