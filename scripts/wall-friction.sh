@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The study's sensitivity to ball-wall friction (docs/wall-friction.md): five configurations
 # at wall friction 0 and 0.25, everything else as in cases/study/; the mu = 0.5 rows are the
-# study's own runs (the same cases), read from its results.csv.
+# study's own runs on the same packing (seed 1), read from its results.csv.
 #   bash scripts/wall-friction.sh [STUDY_REPORT (default out/study)]
 # Writes out/friction/{cases,report}/ and the table in docs/wall-friction.md.
 set -euo pipefail
@@ -26,6 +26,6 @@ for case in ["diametral_cylinder", "diametral_linear", "three_alpha60_plate", "f
             text.append(f"friction = {mu}")
         open(os.path.join(out, f"{case}_mu{mu}.toml"), "w").write("\n".join(text) + "\n")
 PY
-"$F" study "$OUT/cases" -o "$OUT/report" --jobs 2
+"$F" study "$OUT/cases" -o "$OUT/report" --seeds 1 --jobs 2
 /usr/bin/python3 scripts/results_table.py friction "$OUT" --study "$STUDY/results.csv" \
     --into docs/wall-friction.md --marker friction-table

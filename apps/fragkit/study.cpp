@@ -247,9 +247,11 @@ std::vector<Job> plan_study(const StudyArgs& a) {
     std::sort(files.begin(), files.end());
     for (const std::string& f : files) {
         const CaseSpec c = read_case(f);
-        for (int s = 0; s < a.seeds; ++s) {
+        // A case that reads its packing from a file has that one packing: it runs once.
+        const int seeds = c.packing_file.empty() ? a.seeds : 1;
+        for (int s = 0; s < seeds; ++s) {
             Job j{c, c.name, s, {}};
-            if (a.seeds > 1) {
+            if (seeds > 1) {
                 j.spec.name = c.name + "_seed" + std::to_string(c.packing.seed + s);
                 j.spec.packing.seed = c.packing.seed + s;
             }
@@ -717,7 +719,7 @@ std::string cell(double v, const char* fmt) {
 }
 
 // Each series' table and chart; with several seeds, each case's mean and spread.
-void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
+void html_series(std::ostream& html, const Report& rep) {
     for (const auto& [name, members] : rep.series) {
         html << "<h2>" << html_escape(name) << "</h2>\n<table><tr><th>case</th><th>walls</th><th>contact</th>"
                 "<th>how it ended</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack mode</th>"
@@ -727,16 +729,17 @@ void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
             // A run that did not end in a load drop has no strength to show.
             // Appended, not concatenated: g++ 12's -Wrestrict misfires on string temporaries.
             std::string peak;
-            if (a.seeds > 1 && !pk.empty()) {
+            const int seeds = rep.seeds.at(r->base);
+            if (seeds > 1 && !pk.empty()) {
                 peak.append(cell(mean_of(pk) / 1e3, "%.2f")).append(" &plusmn; ").append(cell(sd_of(pk) / 1e3, "%.2f"));
-                peak.append(" (").append(std::to_string(pk.size())).append(" of ").append(std::to_string(a.seeds));
+                peak.append(" (").append(std::to_string(pk.size())).append(" of ").append(std::to_string(seeds));
                 peak.append(" seeds broke)");
             } else if (r->broke) {
                 peak = cell(r->peak / 1e3, "%.2f");
             } else {
                 peak.append("(").append(cell(r->peak / 1e3, "%.2f")).append(", not a strength)");
             }
-            html << "<tr><td>" << html_escape(a.seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
+            html << "<tr><td>" << html_escape(seeds > 1 ? r->base : r->name) << "</td><td>" << r->walls << "</td><td>" << r->kind
                  << "</td><td>" << html_escape(stop_text(*r)) << "</td><td>" << peak << "</td><td>" << cell(r->travel * 1e3, "%.3f") << "</td><td>"
                  << r->main_fragments << "</td><td>" << html_escape(r->mode_detail.empty() ? r->mode : r->mode_detail) << "</td><td>" << r->tensile << " / "
                  << r->shear << "</td><td>" << cell(r->tsoungui_ratio, "%.2f") << "</td></tr>\n";
@@ -754,7 +757,9 @@ void html_series(std::ostream& html, const StudyArgs& a, const Report& rep) {
 // Each configuration over its seeds: mean, standard deviation and 95% interval of the peak and
 // the travel at the peak (runs that broke), of the main fragments, and the crack modes' shares.
 void html_statistics(std::ostream& html, const StudyArgs& a, const Report& rep) {
-    if (a.seeds < 2) return;
+    int most = 0;
+    for (const auto& [base, n] : rep.seeds) most = std::max(most, n);
+    if (most < 2) return;  // one packing a case: the series tables say it all
     auto spread = [](const Spread& s, double unit, const char* fmt) {
         if (s.n == 0) return std::string("-");
         std::string t = cell(s.mean / unit, fmt);
@@ -867,22 +872,27 @@ void write_html(const Study& st, const Report& rep) {
             "body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;margin:1em 0}"
             "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
             "td:first-child{text-align:left}img{max-width:100%}.imgs img{width:32%}</style></head><body>\n";
-    html << "<h1>fragkit study: " << html_escape(a.dir) << "</h1>\n<p>" << st.total << " runs ("
-         << st.jobs.size() / a.seeds << " cases x " << a.seeds << " packing seed(s)); " << st.failed
+    int from_file = 0;  // cases that read their packing from a file: one run each
+    for (const auto& [base, n] : rep.seeds) from_file += a.seeds > 1 && n == 1;
+    std::string plan = std::to_string(rep.seeds.size()) + " cases on " + std::to_string(a.seeds) +
+                       (a.seeds == 1 ? " packing" : " packings each");
+    if (from_file > 0) plan += ", " + std::to_string(from_file) + " of them on their packing file only";
+    html << "<h1>fragkit study: " << html_escape(a.dir) << "</h1>\n<p>" << st.total << " runs (" << plan << "); " << st.failed
          << " failed; " << st.skipped << " reused from an earlier run of this study.</p>\n";
     html << "<h2>Summary</h2><ul>";
     for (const std::string& f : rep.findings) html << "<li>" << html_escape(f) << "</li>";
     html << "</ul>\n";
     if (rep.peaks_of.count("diametral_plate")) {
-        double tr = 0;
-        for (const Row& r : rep.rows) if (r.base == "diametral_plate") tr = r.travel;
+        // The peak and its travel over the same runs: those whose load dropped.
+        const Spread& pk = rep.peak.at("diametral_plate");
+        const double tr = rep.travel.at("diametral_plate").mean;
         char b[512];
-        std::snprintf(b, sizeof b, "<h2>Brazilian calibration</h2><p>diametral_plate: peak %.2f kN at %.3f mm of travel per platen; laboratory target 8.4 kN at 1.1 mm (%+.1f%% and %+.1f%%).</p>\n",
-                      mean_of(rep.peaks_of.at("diametral_plate")) / 1e3, tr * 1e3,
-                      100 * (mean_of(rep.peaks_of.at("diametral_plate")) / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
+        std::snprintf(b, sizeof b, "<h2>Brazilian calibration</h2><p>diametral_plate%s: peak %.2f kN at %.3f mm of travel per platen; laboratory target 8.4 kN at 1.1 mm (%+.1f%% and %+.1f%%).</p>\n",
+                      pk.n > 1 ? (" (mean of " + std::to_string(pk.n) + " packings)").c_str() : "", pk.mean / 1e3,
+                      tr * 1e3, 100 * (pk.mean / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
         html << b;
     }
-    html_series(html, a, rep);
+    html_series(html, rep);
     html_statistics(html, a, rep);
     html_weibull(html, rep);
     html_criteria(html, rep, out);

@@ -11,7 +11,11 @@ namespace fragkit::study {
 
 struct StudyArgs {
     std::string dir, out;
-    int jobs = 0, seeds = 1;  ///< jobs 0: the cores, or the cases if fewer
+    int jobs = 0;    ///< 0: the cores, or the cases if fewer
+    /// Packings per case (seeds case seed, +1, ...). Three by default: one packing cannot tell
+    /// a trend from rounding (docs/seeds.md), and three is the fewest that give an interval and
+    /// a Weibull fit. A case that reads its packing from a file runs once.
+    int seeds = 3;
     bool json = false;        ///< (the command line's --json)
 };
 

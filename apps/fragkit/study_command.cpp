@@ -33,7 +33,7 @@ void add_study(CLI::App& app) {
     cmd->add_option("-o,--out", a->out, "report directory")->required();
     cmd->add_option("--jobs", a->jobs, "cases run at once (default: cores, or cases if fewer)")
         ->check(CLI::Range(1, 4096));
-    cmd->add_option("--seeds", a->seeds, "independent packings per case (Weibull statistics)")
+    cmd->add_option("--seeds", a->seeds, "packings per case, seeds S, S+1, ... from the case's [grain] seed (statistics, Weibull fits); a case with a packing file runs once")
         ->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_flag("--json", a->json, "print the results as JSON");
     cmd->callback([a] { study_command(*a); });

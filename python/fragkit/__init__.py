@@ -208,7 +208,7 @@ def run(case, out_dir, threads=None, progress=None):
     return Report(_json.loads(summary))
 
 
-def study(cases_dir, out_dir, jobs=None, seeds=1):
+def study(cases_dir, out_dir, jobs=None, seeds=3):
     """fragkit study: every case in CASES_DIR (once per packing seed) into OUT_DIR, finished
     cases skipped on a rerun; returns results.json's report (cases, findings, weibull, ...).
     The GIL is released while it runs."""

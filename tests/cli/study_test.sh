@@ -25,7 +25,7 @@ walls() { for a in "$@"; do printf '[[walls]]\nkind = "%s"\nangle_deg = %s\nspee
 { cat "$T/cases/base.toml.in"; KIND=cylinder MU=0 walls 90 272; } > "$T/cases/diametral_cylinder.toml"
 rm "$T/cases/base.toml.in"
 
-"$F" study "$T/cases" -o "$T/report" --json > "$T/first.json" 2> "$T/first.err"
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/first.json" 2> "$T/first.err"
 ls "$T/report/packings" | grep -c '^packing_.*\.txt$' | grep -qx 1   # one packing, shared by all three
 for f in index.html results.csv results.json; do [ -s "$T/report/$f" ]; done
 $PY - "$T/first.json" "$T/report" <<'PY'
@@ -70,7 +70,7 @@ echo "ok: first study run"
 
 before=$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")
 sleep 1
-"$F" study "$T/cases" -o "$T/report" --json > "$T/second.json" 2> "$T/second.err"
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/second.json" 2> "$T/second.err"
 $PY -c "import json,sys; j=json.load(open('$T/second.json')); assert j['skipped']==4, j['skipped']"
 [ "$(stat -c %Y "$T/report/cases/diametral_plate/run.h5")" = "$before" ]
 grep -q "already finished, skipped" "$T/second.err"
@@ -78,24 +78,32 @@ echo "ok: the second run resumed and did no work"
 # A damaged history is not a finished case: the next run redoes that case alone.
 head -c 5000 "$T/report/cases/diametral_plate/run.h5" > "$T/cut.h5"
 mv "$T/cut.h5" "$T/report/cases/diametral_plate/run.h5"
-"$F" study "$T/cases" -o "$T/report" --json > "$T/third.json" 2> "$T/third.err"
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/third.json" 2> "$T/third.err"
 $PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']==3 and j['failed']==0, j"
 grep -q "diametral_plate: running it again" "$T/third.err"
 "$F" fragments "$T/report/cases/diametral_plate/run.h5" > /dev/null
 echo "ok: a damaged history is run again"
-# Several packings per case: mean, spread and 95% interval per configuration, a Weibull fit of
-# the peaks, and findings that name a step only where the intervals resolve it.
+# Several packings per case, three by default: mean, spread and 95% interval per
+# configuration, a Weibull fit of the peaks, and findings that name a step only where the
+# intervals resolve it. A case that reads its packing from a file has one packing: it runs once.
 mkdir "$T/one" && cp "$T/cases/diametral_plate.toml" "$T/cases/diametral_linear.toml" "$T/one/"
-"$F" study "$T/one" -o "$T/seeds" --seeds 3 --json > "$T/seeds.json" 2> /dev/null
+packing=$(ls "$T"/report/packings/packing_*.txt)
+awk -v p="$packing" '{ print } /^\[grain\]$/ { print "packing = \"" p "\"" }' \
+    "$T/cases/diametral_plate.toml" > "$T/one/from_file.toml"
+"$F" study "$T/one" -o "$T/seeds" --json > "$T/seeds.json" 2> /dev/null
 $PY - "$T/seeds.json" "$T/seeds" <<'PY'
 import json, math, os, statistics, sys
 j = json.load(open(sys.argv[1]))
-assert len(j["cases"]) == 6 and len({c["seed"] for c in j["cases"]}) == 3
+assert j["seeds"] == 3, j["seeds"]
+assert len(j["cases"]) == 7 and len({c["seed"] for c in j["cases"]}) == 3
+ff = [c for c in j["cases"] if c["base"] == "from_file"]
+assert [c["case"] for c in ff] == ["from_file"] and j["statistics"]["from_file"]["seeds"] == 1, ff
 w = j["weibull"]["diametral_plate"]
 assert w["modulus"] > 0 and w["sigma0_Pa"] > 0, w
 assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png")) > 0
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "&plusmn;" in html and "Statistics over 3 packing seeds" in html
+assert "7 runs (3 cases on 3 packings each, 1 of them on their packing file only)" in html
 stats = {}
 for base in ("diametral_plate", "diametral_linear"):
     runs = [c for c in j["cases"] if c["base"] == base]

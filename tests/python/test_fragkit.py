@@ -2,8 +2,10 @@
 the same history, the arrays equal to the file's datasets, each error path, the GIL released
 while a run goes, and Ctrl-C. Run by CTest (python.module) with PYTHONPATH at the build's
 python/ and FRAGKIT the command."""
+import inspect
 import json
 import os
+import re
 import signal
 import subprocess
 import threading
@@ -173,12 +175,15 @@ def test_a_study_from_python_is_the_command_lines(tmp_path):
     (cases / "diametral_plate.toml").write_text(SMALL.replace('name = "small"', 'name = "diametral_plate"'))
     (cases / "diametral_linear.toml").write_text(
         SMALL.replace('name = "small"', 'name = "diametral_linear"').replace('kind = "plate"', 'kind = "linear"'))
-    report = fragkit.study(cases, tmp_path / "py", jobs=2)
+    report = fragkit.study(cases, tmp_path / "py", jobs=2, seeds=1)
     assert report.runs == 2 and report.failed == 0 and len(report.cases) == 2
-    cli("study", str(cases), "-o", str(tmp_path / "cli"), "--jobs", "2")
+    cli("study", str(cases), "-o", str(tmp_path / "cli"), "--jobs", "2", "--seeds", "1")
     assert (tmp_path / "py" / "results.csv").read_text() == (tmp_path / "cli" / "results.csv").read_text()
     with pytest.raises(fragkit.Error, match="not a directory"):
         fragkit.study(tmp_path / "nowhere", tmp_path / "x")
+    # Both default to the same number of packings per case.
+    default = inspect.signature(fragkit.study).parameters["seeds"].default
+    assert re.search(r"--seeds INT:INT in \[1 - 1000\]=(\d+)", cli("study", "--help")).group(1) == str(default)
 
 
 def slow_case(tmp_path, speed=0.002):
