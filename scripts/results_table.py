@@ -229,9 +229,11 @@ def scale_table(figures):
     size's cost per ball-step against the smallest of its kind."""
     with open(figures, newline="") as f:
         rows = list(csv.DictReader(f))
-    latest = {}
+    latest, built = {}, {}
     for r in rows:
         latest[(r["grain"], int(r["balls"]))] = r
+        if r.get("packing_cached") == "0":  # a row that built its packing knows whether it settled
+            built[(r["grain"], int(r["balls"]))] = r
     out = ["| grain | balls | bonds | packing (s, cycles) | peak memory (B/ball) | ball-steps/s/core, 1 thread | cost per ball-step / smallest | bond-steps/s/core, 1 thread | ball-steps/s/core, 2 threads | history per snapshot (MB) | writing one (s) | carrying one to a later flush (s) | measured |",
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for grain in ("packed", "lattice"):
@@ -242,7 +244,11 @@ def scale_table(figures):
         for n in sizes:
             r = latest[(grain, n)]
             rate = float(r["ball_steps_per_s_per_core_1t"])
-            settled = {"1": "", "0": ", not settled", "": ""}[r.get("packing_settled", "")]
+            # -1: a cached packing, whose settling the row that built it recorded.
+            flag = r.get("packing_settled", "")
+            if flag == "-1":
+                flag = built.get((grain, n), {}).get("packing_settled", "")
+            settled = {"1": "", "0": ", not settled"}.get(flag, "")
             carry = f"{max(0.0, float(r['snapshot_carry_s'])):.3f}" if r.get("snapshot_carry_s") else "-"
             packing = f"{float(r['packing_s']):.1f} s, {int(r['packing_cycles']):,}{settled}" if grain == "packed" else "-"
             out.append(f"| {grain} | {n:,} | {int(r['bonds']):,} | {packing} | {float(r['peak_rss_bytes_per_ball']):.0f} | "
