@@ -892,6 +892,10 @@ void write_html(const Study& st, const Report& rep) {
                       tr * 1e3, 100 * (pk.mean / 8400 - 1), 100 * (tr / 1.1e-3 - 1));
         html << b;
     }
+    if (a.seeds > 1 && static_cast<int>(rep.seeds.size()) > from_file)
+        html << "<p>With several packings a case, a series table's peak load is the mean &plusmn; standard "
+                "deviation over them; its other columns, the charts and the crack images are the case's "
+                "run on its first packing (the case's own [grain] seed). The statistics over the packings follow the series.</p>\n";
     html_series(html, rep);
     html_statistics(html, a, rep);
     html_weibull(html, rep);

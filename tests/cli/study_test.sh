@@ -104,6 +104,7 @@ assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png"))
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "&plusmn;" in html and "Statistics over 3 packing seeds" in html
 assert "7 runs (3 cases on 3 packings each, 1 of them on their packing file only)" in html
+assert "the mean &plusmn; standard deviation over them; its other columns" in html
 stats = {}
 for base in ("diametral_plate", "diametral_linear"):
     runs = [c for c in j["cases"] if c["base"] == base]
