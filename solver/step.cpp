@@ -236,6 +236,16 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
         lanes.load = &scratch;
+        // Fetch the next block's forces while this one computes. A block is 12 arrays of 32 lanes
+        // (3 KB), read and written in place; once the bonds outgrow the caches, the hardware's
+        // prefetchers leave the kernel waiting on them: asking ahead made the step of a
+        // 65,579-ball lattice 1.38x as fast and changed nothing at 7,673 balls (bench/README.md,
+        // the scale benchmark). Prefetches change no value.
+        if (q + 1 < blk_hi - blk_lo) {
+            const int next = reversed ? blk_hi - 2 - q : blk_lo + q + 1;
+            const char* p = reinterpret_cast<const char*>(&bonds.forces[next]);
+            for (std::size_t o = 0; o < sizeof(BondForceBlock); o += 64) __builtin_prefetch(p + o, 1);
+        }
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {
             const int b = b0 + k, i = bi[b], j = bj[b];
