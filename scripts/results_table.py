@@ -187,7 +187,8 @@ def seeds_table(results, runs=None):
     def spread(v, fmt):
         if v["n"] == 0:
             return "-"
-        lo, hi = v["mean"] - v["ci95_half_width"], v["mean"] + v["ci95_half_width"]
+        # Peaks, travels and fragment counts are never negative: the interval is shown cut at 0.
+        lo, hi = max(0.0, v["mean"] - v["ci95_half_width"]), v["mean"] + v["ci95_half_width"]
         return f"{v['mean']:{fmt}} ± {v['sd']:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
 
     extra = " how they ended | largest drift at peak (mm) |" if runs else ""

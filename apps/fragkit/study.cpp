@@ -762,13 +762,15 @@ void html_statistics(std::ostream& html, const StudyArgs& a, const Report& rep) 
     if (most < 2) return;  // one packing a case: the series tables say it all
     auto spread = [](const Spread& s, double unit, const char* fmt) {
         if (s.n == 0) return std::string("-");
+        // Peaks, travels and fragment counts are never negative: the interval is shown cut at
+        // zero (results.json keeps its half width as computed).
         std::string t = cell(s.mean / unit, fmt);
-        t.append(" &plusmn; ").append(cell(s.sd / unit, fmt)).append(" [").append(cell((s.mean - s.ci95) / unit, fmt));
+        t.append(" &plusmn; ").append(cell(s.sd / unit, fmt)).append(" [").append(cell(std::max(0.0, s.mean - s.ci95) / unit, fmt));
         t.append(", ").append(cell((s.mean + s.ci95) / unit, fmt)).append("]");
         return t;
     };
     html << "<h2>Statistics over " << a.seeds << " packing seeds</h2>\n<p>Mean &plusmn; standard deviation "
-            "[95% interval of the mean, Student's t]; peaks and travels of the runs that broke. A trend in the "
+            "[95% interval of the mean, Student's t, cut at zero]; peaks and travels of the runs that broke. A trend in the "
             "summary is named only where the intervals do not overlap.</p>\n<table><tr><th>case</th><th>seeds "
             "(broke)</th><th>peak load (kN)</th><th>travel at peak (mm)</th><th>main fragments</th><th>crack "
             "modes</th></tr>\n";

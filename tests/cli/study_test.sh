@@ -103,6 +103,7 @@ assert w["modulus"] > 0 and w["sigma0_Pa"] > 0, w
 assert os.path.getsize(os.path.join(sys.argv[2], "weibull_diametral_plate.png")) > 0
 html = open(os.path.join(sys.argv[2], "index.html")).read()
 assert "&plusmn;" in html and "Statistics over 3 packing seeds" in html
+assert " [-" not in html  # intervals of quantities that cannot be negative are cut at zero
 assert "7 runs (3 cases on 3 packings each, 1 of them on their packing file only)" in html
 assert "the mean &plusmn; standard deviation over them; its other columns" in html
 stats = {}
