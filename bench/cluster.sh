@@ -10,7 +10,7 @@ SEEDS=${1:-3}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # as root on this machine
-commit=$(git rev-parse --short HEAD)
+commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!bench/results' ':!README.md' ':!bench/README.md' ':!docs' || echo "+changes")  # a row measured on uncommitted code says so
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | awk '{print $1, $2}')"
 csv=bench/results/cluster.csv
 [ -s "$csv" ] || echo "date,commit,machine,configuration,runs,wall_s,command" > "$csv"

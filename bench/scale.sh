@@ -13,7 +13,7 @@ lattice=""
 if [ "${1:-}" = "--lattice" ]; then lattice=" --lattice"; shift; fi
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(60 120 240 312)
-commit=$(git rev-parse --short HEAD)
+commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!bench/results' ':!README.md' ':!bench/README.md' ':!docs' || echo "+changes")  # a row measured on uncommitted code says so
 machine="$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | awk '{print $1, $2}')"
 csv=bench/results/scale.csv
 cols="grain balls bonds diameter_mm packing_s packing_cycles packing_settled packing_cached bonding_s peak_rss_bytes_per_ball ball_steps_per_s_per_core_1t ball_steps_per_s_per_core_2t bond_steps_per_s_per_core_1t bond_steps_per_s_per_core_2t history_bytes_per_snapshot snapshot_write_s snapshot_carry_s history_bytes_specimen"

@@ -1,8 +1,9 @@
 // How the cost grows with the grain (issue 30, item 4): one grain of the reference ball size
 // (3 mm) in a cylinder of diameter = height = D, packed as every run packs it; its packing time,
 // peak memory per ball, ball-steps and bond-steps per second per core at 1 and 2 threads, and
-// the history's size per snapshot, its write time, and what it adds to each later flush. One size per process, so that the peak
-// memory is that size's alone; bench/scale.sh runs the sizes and records them.
+// the history's size per snapshot, its write time and what it adds to each later flush. One
+// size per process, so that the peak memory is that size's alone; bench/scale.sh runs the sizes
+// and records them.
 //
 //   fragkit_bench_scale --diameter D_m [--steps N] [--repeats K] [--cache DIR] [--lattice]
 //

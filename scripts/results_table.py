@@ -15,6 +15,7 @@ With --into, the table replaces what lies between the lines `<!-- NAME:begin -->
 `<!-- NAME:end -->` of FILE; without, it is printed. Every number comes from the CSV files.
 """
 import argparse
+import collections
 import json
 import csv
 import os
@@ -180,8 +181,7 @@ def seeds_table(results, runs=None):
     if runs:
         for name, r in rows_of(runs).items():
             base = base_of(name)[0]
-            ended.setdefault(base, {}).setdefault(stop(r), 0)
-            ended[base][stop(r)] += 1
+            ended.setdefault(base, collections.Counter())[stop(r)] += 1
             drift[base] = max(drift.get(base, 0.0), float(r["drift_at_peak_mm"]))
 
     def spread(v, fmt):
@@ -201,7 +201,7 @@ def seeds_table(results, runs=None):
         row = (f"| {n} | {s['seeds']} ({s['broke']}) | {spread(s['peak_load_kN'], '.2f')} | "
                f"{spread(s['travel_at_peak_mm'], '.3f')} | {spread(s['main_fragments'], '.1f')} | {modes} |")
         if runs:
-            how = ", ".join(f"{k} {v}" for k, v in sorted(ended.get(n, {}).items(), key=lambda kv: -kv[1]))
+            how = ", ".join(f"{k} {v}" for k, v in ended.get(n, collections.Counter()).most_common())
             row += f" {how} | {drift.get(n, float('nan')):.2f} |"
         out.append(row)
     out.append("")

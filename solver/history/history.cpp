@@ -567,16 +567,14 @@ void write_history(const History& h, const std::string& path) { write_atomically
 
 void HistoryWriter::flush(const Snapshot* provisional) {
     write_atomically(h_, provisional, path_, on_disk_);
-    // What the file now holds leaves memory; the label and the scalars stay for lookups.
+    // What the file now holds leaves memory; the label and the scalars stay for lookups (every
+    // array, present or added later, is left empty).
     for (std::size_t k = on_disk_; k < h_.snapshots.size(); ++k) {
         Snapshot& s = h_.snapshots[k];
-        s.x = Eigen::Matrix3Xd();
-        s.wall_points = Eigen::Matrix3Xd();
-        s.contact_point = Eigen::Matrix3Xd();
-        s.contact_force = Eigen::Matrix3Xd();
-        std::vector<std::uint8_t>().swap(s.intact);
-        std::vector<int>().swap(s.contact_wall);
-        std::vector<int>().swap(s.contact_ball);
+        Snapshot kept;
+        kept.label = std::move(s.label);
+        kept.step = s.step, kept.time = s.time, kept.load = s.load, kept.travel = s.travel;
+        s = std::move(kept);
     }
     on_disk_ = h_.snapshots.size();
 }
