@@ -1,8 +1,9 @@
-// See bond_lanes.h. The pair's geometry, its linear contact and the bond's update are the scalar
-// forms' own arithmetic (pair_values, LinearContact::step, ParallelBond::step); the failure test
-// and the pair's assembly are written as the scalar ones associate, since bitwise agreement
-// depends on the order of operations. Branch-free: | and & rather than || and &&, and selects
-// rather than ifs, or the loop would not vectorise (the values are the same).
+// See bond_lanes.h. The pair's geometry, its linear contact, the bond's update and its failure
+// test are the scalar forms' own arithmetic (pair_values, LinearContact::step,
+// ParallelBond::step, ParallelBond::failure_test); the pair's assembly is written as the scalar
+// one associates, since bitwise agreement depends on the order of operations. Branch-free: | and
+// & rather than || and &&, and selects rather than ifs, or the loop would not vectorise (the
+// values are the same).
 #include "bond_lanes.h"
 
 #include <algorithm>
@@ -13,8 +14,6 @@
 
 namespace fragkit {
 namespace {
-
-using lane::dot3;
 
 template <bool kUniform>
 [[gnu::always_inline]] inline bool lanes(BondLanes& l, const BondLaneConstants& c) {
@@ -65,20 +64,10 @@ template <bool kUniform>
         const double fn = b.fn, mt = b.mt;
         const double fsx = b.fsx, fsy = b.fsy, fsz = b.fsz, mbx = b.mbx, mby = b.mby, mbz = b.mbz;
 
-        // ParallelBond::check, mirrored: written as a function of its own and inlined here,
-        // the test keeps GCC 12 from vectorising this loop (the step bench's step took 915 us
-        // against 425 us), so the lanes and the scalar check are held to each other bit for
-        // bit by tests/solver/bond_lanes_test.cpp instead.
-        const double sigma_n = fn * inv_area;
-        const double t_margin = c.tensile_strength - sigma_n;
-        const double mb2 = dot3(mbx, mby, mbz, mbx, mby, mbz);
-        const bool tensile = (t_margin <= 0.0) | (bend * bend * mb2 >= t_margin * t_margin);
-        const double sigma_cap = c.tensile_strength < sigma_n ? c.tensile_strength : sigma_n;
-        const double tau_c = c.cohesion - sigma_cap * c.tan_phi;
-        const double s_margin = tau_c - twist * std::abs(mt);
-        const double fs2 = dot3(fsx, fsy, fsz, fsx, fsy, fsz);
-        const bool shear =
-            (s_margin <= 0.0) | (fs2 * inv_area * inv_area >= s_margin * s_margin);
+        // The failure test (ParallelBond::failure_test).
+        bool tensile, shear;
+        ParallelBond::failure_test(fn, fsx, fsy, fsz, mt, mbx, mby, mbz, inv_area, bend, twist,
+                                   c.tensile_strength, c.cohesion, c.tan_phi, tensile, shear);
         const bool intact = l.intact[k] != 0.0;
         const bool holds = intact & !tensile & !shear;
 

@@ -5,11 +5,11 @@
 // the ball arrays in place instead (indexed loads in the loop) measured 1.3x slower. The bonds'
 // own forces are stored in lane layout (BondForceBlock) and updated where they lie.
 //
-// The pair geometry, the pair's linear contact and the bond's update run the scalar forms' own
-// arithmetic (pair_values, LinearContact::step, ParallelBond::step, on plain doubles); the
-// failure test mirrors ParallelBond::check operation for operation: each sum and product in the
-// same order, no fused multiply-add, branches turned into selects. So a lane gives bitwise the
-// scalar result, whatever SIMD width the machine has.
+// The pair geometry, the pair's linear contact, the bond's update and its failure test run the
+// scalar forms' own arithmetic (pair_values, LinearContact::step, ParallelBond::step and
+// ParallelBond::failure_test, on plain doubles, with no fused multiply-add); only the pair's
+// assembly of forces and torques is written out here, in the scalar order. So a lane gives
+// bitwise the scalar result, whatever SIMD width the machine has.
 // tests/solver/bond_lanes_test.cpp holds the two to each other bit for bit; the step benchmark
 // prints a state hash.
 #pragma once

@@ -1,6 +1,6 @@
-// See contact_lanes.h. The geometry and the law are the scalar forms' own arithmetic
-// (pair_values, LinearContact::step); the stiffness and the torques are written as the scalar
-// ones associate.
+// See contact_lanes.h. The geometry, the stiffness and the law are the scalar forms' own
+// arithmetic (pair_values, LinearContact::stiffness and LinearContact::step); the torques are
+// written as the scalar pair assembly associates.
 #include "contact_lanes.h"
 
 #include <cmath>
@@ -19,11 +19,10 @@ template <bool kUniform>
 #pragma omp simd
     for (int k = 0; k < l.count; ++k) {
         const double ri = kUniform ? u_r : l.ri[k], rj = kUniform ? u_r : l.rj[k];
-        // LinearContact::stiffness(params, min(ri, rj), ri + rj).
-        const double rmin = ri < rj ? ri : rj;
-        const double kn_mixed = kPi * rmin * rmin * modulus / (ri + rj);
-        const double kn = kUniform ? u_kn : kn_mixed;
-        const double ks = kUniform ? u_ks : kn_mixed / ratio;
+        const LinearContact::Stiffness mixed =
+            LinearContact::stiffness(modulus, ratio, ri < rj ? ri : rj, ri + rj);
+        const double kn = kUniform ? u_kn : mixed.kn;
+        const double ks = kUniform ? u_ks : mixed.ks;
 
         // The pair's geometry (pair_values, pair_geometry.h; the rotation increments go unused).
         const PairValues g = lane::geometry(l, k, ri, rj, dt);

@@ -7,11 +7,10 @@
 // scalar loop's early exit, bit for bit), so the lanes never do work for the many candidates of
 // a bonded grain that are merely within the skin.
 //
-// The pair geometry and the law are the scalar forms' own arithmetic (pair_values in
-// pair_geometry.h, LinearContact::step, on plain doubles); the stiffness and the torques mirror
-// theirs (LinearContact::stiffness) operation for operation: each sum and product in the same
-// order, no fused multiply-add, branches turned into selects. tests/solver/contact_lanes_test.cpp
-// holds the two to each other bit for bit.
+// The pair geometry, the stiffness and the law are the scalar forms' own arithmetic (pair_values
+// in pair_geometry.h, LinearContact::stiffness and LinearContact::step, on plain doubles, with
+// no fused multiply-add); the torques are written out in the scalar pair assembly's order.
+// tests/solver/contact_lanes_test.cpp holds the two to each other bit for bit.
 #pragma once
 
 #include "isa.h"

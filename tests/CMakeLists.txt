@@ -37,6 +37,14 @@ add_test(NAME cli.study COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_test.sh $<
 add_test(NAME cli.study_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_mpi_test.sh $<TARGET_FILE:fragkit>)
 add_test(NAME deps.include_direction
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deps/check_includes.py ${PROJECT_SOURCE_DIR})
+# The pair kernels' vector copies exist where g++ builds for x86-64 (solver/isa.h), and are
+# vectorised at the release build's -O3.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
+   AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME deps.kernels_vectorised
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deps/check_vectorised.py
+                   $<TARGET_FILE:fragkit_solver>)
+endif()
 endif()
 if(TARGET _fragkit)
   # Debian's pytest over the module in the build tree, against the fragkit command's --json.

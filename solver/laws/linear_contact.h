@@ -30,8 +30,15 @@ struct LinearContact {
 
     /// Stiffness of a contact whose cross-section radius is r [m] and length L [m].
     static Stiffness stiffness(const Params& p, double r, double length) {
-        const double kn = kPi * r * r * p.effective_modulus / length;
-        return {kn, kn / p.stiffness_ratio};
+        return stiffness(p.effective_modulus, p.stiffness_ratio, r, length);
+    }
+
+    /// The same on plain doubles, as the contact lanes call it (contact_lanes.cpp).
+    [[gnu::always_inline]] static Stiffness stiffness(double effective_modulus,
+                                                      double stiffness_ratio, double r,
+                                                      double length) {
+        const double kn = kPi * r * r * effective_modulus / length;
+        return {kn, kn / stiffness_ratio};
     }
 
     struct Force {

@@ -134,23 +134,41 @@ struct ParallelBond {
         return BondState::Intact;
     }
 
-    /// The same verdict as failure(stress(...)) without its two square roots, for the kernel:
-    /// with Rb/I = 4/(A Rb) and Rb/J = 2/(A Rb), "s0 + k |M| >= limit" is decided as
+    /// The same verdict as failure(stress(...)) without its two square roots: with
+    /// Rb/I = 4/(A Rb) and Rb/J = 2/(A Rb), "s0 + k |M| >= limit" is decided as
     /// "limit - s0 <= 0 or k^2 |M|^2 >= (limit - s0)^2". The stress itself is only computed
     /// for the rare bond that breaks.
     static BondState check(const State& st, const Section& s, const Params& p, double tan_phi) {
-        const double sigma_n = st.fn * s.inv_area;
-        const double bend = p.moment_factor * 4.0 * s.inv_area * s.inv_rb;  // beta Rb / I
-        const double t_margin = p.tensile_strength - sigma_n;
-        if (t_margin <= 0.0 || bend * bend * st.mb.squaredNorm() >= t_margin * t_margin)
-            return BondState::BrokenTensile;
-        const double twist = p.moment_factor * 2.0 * s.inv_area * s.inv_rb;  // beta Rb / J
-        const double tau_c = p.cohesion - std::min(sigma_n, p.tensile_strength) * tan_phi;
-        const double s_margin = tau_c - twist * std::abs(st.mt);
-        if (s_margin <= 0.0 ||
-            st.fs.squaredNorm() * s.inv_area * s.inv_area >= s_margin * s_margin)
-            return BondState::BrokenShear;
-        return BondState::Intact;
+        bool tensile, shear;
+        failure_test(st.fn, st.fs.x(), st.fs.y(), st.fs.z(), st.mt, st.mb.x(), st.mb.y(),
+                     st.mb.z(), s.inv_area, p.moment_factor * 4.0 * s.inv_area * s.inv_rb,
+                     p.moment_factor * 2.0 * s.inv_area * s.inv_rb, p.tensile_strength,
+                     p.cohesion, tan_phi, tensile, shear);
+        return tensile ? BondState::BrokenTensile
+                       : shear ? BondState::BrokenShear : BondState::Intact;  // tension first
+    }
+
+    /// check()'s two tests on plain doubles, as the bond lanes call it too (bond_lanes.cpp):
+    /// `tensile` and `shear` say whether each limit is reached (both are evaluated; check()
+    /// decides tension first). `bend` = beta Rb / I, `twist` = beta Rb / J. Branch-free, squared
+    /// norms summed in index order as Eigen's are, and the answers given through references:
+    /// GCC 12 vectorises the lanes' loop with this inlined, but with the two answers returned
+    /// as a struct it emits no vector code for the loop at all (the step 2.3x slower).
+    [[gnu::always_inline]] static void failure_test(double fn, double fsx, double fsy, double fsz,
+                                                    double mt, double mbx, double mby,
+                                                    double mbz, double inv_area, double bend,
+                                                    double twist, double tensile_strength,
+                                                    double cohesion, double tan_phi,
+                                                    bool& tensile, bool& shear) {
+        const double sigma_n = fn * inv_area;
+        const double t_margin = tensile_strength - sigma_n;
+        const double mb2 = (mbx * mbx + mby * mby) + mbz * mbz;
+        tensile = (t_margin <= 0.0) | (bend * bend * mb2 >= t_margin * t_margin);
+        const double sigma_cap = tensile_strength < sigma_n ? tensile_strength : sigma_n;
+        const double tau_c = cohesion - sigma_cap * tan_phi;
+        const double s_margin = tau_c - twist * std::abs(mt);
+        const double fs2 = (fsx * fsx + fsy * fsy) + fsz * fsz;
+        shear = (s_margin <= 0.0) | (fs2 * inv_area * inv_area >= s_margin * s_margin);
     }
 
     /// >= 1 means broken (LAMMPS "breaking" convention), for reporting how close a bond is.
