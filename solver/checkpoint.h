@@ -19,11 +19,12 @@
 
 namespace fragkit {
 
-// 2: per-ball rebuild move limits. 3: reversed sums the default: a format-2 checkpoint of a
-// case without [run] sum_order ran in pair order and would resume in the other, so its
-// history would no longer be the uninterrupted run's. 4: each wall's own friction, and the
-// loop's rigid-motion record (escape guard). 5: the loop's separation record.
-inline constexpr int kCheckpointVersion = 5;
+// 2: per-ball rebuild move limits. 3: the sums' order a case key, reversed by default. 4: each
+// wall's own friction, and the loop's rigid-motion record (escape guard). 5: the loop's
+// separation record. 6: sums in pair order only: a format-3 to 5 checkpoint may hold a run
+// summed in reversed order, which would resume in the other, so its history would no longer be
+// the uninterrupted run's; such a checkpoint is refused with the advice to start again.
+inline constexpr int kCheckpointVersion = 6;
 
 class CheckpointError : public std::runtime_error {
 public:

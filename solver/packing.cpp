@@ -171,9 +171,6 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
     m.wall_contact = m.contact;
     SolverParams sp;
     sp.detect_instability = false;
-    // Genesis sums in pair order whatever the run's sum_order, so that both orders load the
-    // same grain, and every case keeps the grain it had in pair order.
-    sp.reversed_sums = false;
     sp.damping = 0.7;
     Simulation sim(Particles::make(centres, radii, params.density), Bonds{}, vessel(params), m, sp);
 

@@ -38,10 +38,6 @@ struct SolverParams {
     /// than it saves, and on a busy machine a waiting partner thread costs far more. Results do
     /// not depend on it (step.cpp); tests set 0 to run small specimens through the threaded path.
     int parallel_min_balls = 2048;
-    /// Sum each ball's pair loads from its last pair to its first (the default) rather than in
-    /// pair order (step.cpp). The two orders round differently, so they give different
-    /// histories, each the same for any thread count.
-    bool reversed_sums = true;
 };
 
 /// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.

@@ -9,9 +9,8 @@
 //   end_step        the walls' totals and travel, the stability checks, the events in bond order
 //
 // Each ball's force and torque are summed from zero in one fixed order: its bonds, then its
-// ball contacts, each list from its first pair to its last, or from the last to the first
-// (SolverParams::reversed_sums, the default). With one thread the pair stages add each load to
-// its balls' sums as they go, running over the pairs in that order. With several
+// ball contacts, each list in pair order. With one thread the pair stages add each load to its
+// balls' sums as they go, running over the pairs in that order. With several
 // (parallel/team.h, make_plan) each thread computes its share of the pairs and stores their
 // loads; once every thread has, each sums its share of the balls from the stored loads, over
 // each ball's pairs in the same order (Incidence). No sum depends on the split, so the state is
@@ -31,17 +30,12 @@
 namespace fragkit {
 namespace {
 
-// as_j(p) for each pair p where ball b is j, and as_i(p) for each where it is i, in pair order
-// or reversed.
+// as_j(p) for each pair p where ball b is j, then as_i(p) for each where it is i: ball b's
+// pairs in pair order, since the pairs are sorted by (i, j).
 template <class AsJ, class AsI>
-void gather_pairs(const Incidence& inc, int b, bool reversed, AsJ as_j, AsI as_i) {
-    if (reversed) {
-        for (int p = inc.start_i[b + 1] - 1; p >= inc.start_i[b]; --p) as_i(p);
-        for (int e = inc.start_j[b + 1] - 1; e >= inc.start_j[b]; --e) as_j(inc.as_j[e]);
-    } else {
-        for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) as_j(inc.as_j[e]);
-        for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) as_i(p);
-    }
+void gather_pairs(const Incidence& inc, int b, AsJ as_j, AsI as_i) {
+    for (int e = inc.start_j[b]; e < inc.start_j[b + 1]; ++e) as_j(inc.as_j[e]);
+    for (int p = inc.start_i[b]; p < inc.start_i[b + 1]; ++p) as_i(p);
 }
 
 // Lane k of a pair kernel's loads (`L` has f, ti, tj [3][width] arrays: BondLoadBlock,
@@ -228,10 +222,8 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
     BondLaneSection mixed{};  // mixed radii: the last pair's section, often the next one's too
     mixed.ri = mixed.rj = -1.0;
-    // Summed as they go, blocks and lanes run in the sums' order.
-    const bool reversed = sum && params.reversed_sums;
-    for (int q = 0; q < blk_hi - blk_lo; ++q) {
-        const int blk = reversed ? blk_hi - 1 - q : blk_lo + q;
+    // Blocks and lanes run in pair order, the sums' order.
+    for (int blk = blk_lo; blk < blk_hi; ++blk) {
         const int b0 = blk * BondLanes::kWidth;
         lanes.count = std::min(BondLanes::kWidth, nb - b0);
         lanes.state = &bonds.forces[blk];
@@ -241,9 +233,8 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
         // prefetchers leave the kernel waiting on them: asking ahead made the step of a
         // 65,579-ball lattice 1.38x as fast and changed nothing at 7,673 balls (bench/README.md,
         // the scale benchmark). Prefetches change no value.
-        if (q + 1 < blk_hi - blk_lo) {
-            const int next = reversed ? blk_hi - 2 - q : blk_lo + q + 1;
-            const char* p = reinterpret_cast<const char*>(&bonds.forces[next]);
+        if (blk + 1 < blk_hi) {
+            const char* p = reinterpret_cast<const char*>(&bonds.forces[blk + 1]);
             for (std::size_t o = 0; o < sizeof(BondForceBlock); o += 64) __builtin_prefetch(p + o, 1);
         }
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
@@ -262,10 +253,8 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
         if (store)
             for (int k = 0; k < lanes.count; ++k) store_load(scratch, k, stored[b0 + k]);
         if (sum)
-            for (int r = 0; r < lanes.count; ++r) {
-                const int k = reversed ? lanes.count - 1 - r : r;
+            for (int k = 0; k < lanes.count; ++k)
                 add_load(scratch, k, bi[b0 + k], bj[b0 + k], ball_f, ball_t);
-            }
         if (!any_fails) continue;
         for (int k = 0; k < lanes.count; ++k) {
             if (lanes.verdict[k] == 0.0) continue;
@@ -336,11 +325,8 @@ void Simulation::contact_forces(int c_lo, int c_hi, bool sum, std::vector<int>& 
         lanes.kn = s.kn, lanes.ks = s.ks;
     }
     const bool store = !sum || keep_loads_;
-    // Summed as they go, blocks and lanes run in the sums' order.
-    const bool reversed = sum && params.reversed_sums;
-    const int lane_blocks = (count + ContactLanes::kWidth - 1) / ContactLanes::kWidth;
-    for (int q = 0; q < lane_blocks; ++q) {
-        const int lo = (reversed ? lane_blocks - 1 - q : q) * ContactLanes::kWidth;
+    // Blocks and lanes run in pair order, the sums' order.
+    for (int lo = 0; lo < count; lo += ContactLanes::kWidth) {
         lanes.count = std::min(ContactLanes::kWidth, count - lo);
         const int* index = touching.data() + lo;
         for (int k = 0; k < lanes.count; ++k) {
@@ -350,8 +336,7 @@ void Simulation::contact_forces(int c_lo, int c_hi, bool sum, std::vector<int>& 
             lanes.ri[k] = radius[i], lanes.rj[k] = radius[j];
         }
         compute_contact_lanes(lanes, constants);
-        for (int r = 0; r < lanes.count; ++r) {
-            const int k = reversed ? lanes.count - 1 - r : r;
+        for (int k = 0; k < lanes.count; ++k) {
             const int c = index[k], i = ci[c], j = cj[c];
             for (int d = 0; d < 3; ++d) fs[3 * c + d] = lanes.fs[d][k];
             fn[c] = lanes.fn[k];
@@ -396,12 +381,11 @@ void Simulation::ball_sums(int b_lo, int b_hi, bool gather) {
     const Vec3 g = params.gravity;
     const bool gravity = !g.isZero();
     const bool external = balls.f_ext.cols() == balls.size();
-    const bool reversed = params.reversed_sums;
     for (int b = b_lo; b < b_hi; ++b) {
         if (gather) {
             // The stored loads of the ball's pairs in the sums' order, as the one-thread pass
-            // adds them: its bonds, then its ball contacts; in pair order each list's j pairs
-            // and then its i pairs (Incidence), reversed the same from the other end. A contact
+            // adds them: its bonds, then its ball contacts; in pair order, each list's j pairs
+            // and then its i pairs (Incidence). A contact
             // with fn = 0 has a stale load and none added there: apart, or at exactly zero gap,
             // where the Coulomb limit mu fn = 0 clears the shear force too, so its components
             // would be +0 or -0, which leave a sum begun at +0 as it is.
@@ -424,8 +408,8 @@ void Simulation::ball_sums(int b_lo, int b_hi, bool gather) {
                 f -= contact_load_[c].f_j;
                 t += contact_load_[c].t_i;
             };
-            gather_pairs(bond_inc_, b, reversed, bond_j, bond_i);
-            gather_pairs(contact_inc_, b, reversed, contact_j, contact_i);
+            gather_pairs(bond_inc_, b, bond_j, bond_i);
+            gather_pairs(contact_inc_, b, contact_j, contact_i);
             balls.f.col(b) = f;
             balls.t.col(b) = t;
         }

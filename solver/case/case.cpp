@@ -386,7 +386,12 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.safety_factor = k.number("safety_factor", r.safety_factor, 0, 4, true);
         r.sample_every = k.integer("sample_every", r.sample_every, 1, 1000000);
         r.settle_steps = k.integer("settle_steps", r.settle_steps, 0, 100000000);
-        r.reversed_sums = k.text("sum_order", "reversed", {"reversed", "pair"}) == "reversed";
+        // Case files may still name the order of the sums; fragkit has one (kSumOrder).
+        if (k.text("sum_order", kSumOrder, {"pair", "reversed"}) != kSumOrder)
+            k.fail(k.get("sum_order"), "sum_order",
+                   "fragkit sums each ball's loads in pair order only: remove the key or set "
+                   "it to \"pair\" (a history whose /sum_order is \"reversed\" still reads, "
+                   "but a run in that order cannot be repeated bit for bit)");
         r.escape_drift_fraction =
             k.number("escape_drift_fraction", r.escape_drift_fraction, 0, 1, false);
         k.finish();

@@ -42,13 +42,11 @@ struct RunControl {
     /// The escape guard: before the load drop, a run whose grain centroid has moved more than
     /// this x the grain diameter in the loading plane stops with stop_reason "escaped" [-].
     double escape_drift_fraction = 0.02;
-    /// Sum each ball's loads from its last pair (SolverParams::reversed_sums; `sum_order =
-    /// "pair"` turns it off) in bonding, settling and loading. Packing always sums in pair
-    /// order, so the grain is the same either way.
-    bool reversed_sums = true;
-    /// The `sum_order` value these controls stand for: "reversed" or "pair".
-    const char* sum_order() const { return reversed_sums ? "reversed" : "pair"; }
 };
+
+/// The order the step sums each ball's loads in (step.cpp), which a history records
+/// (`/sum_order`): its pairs in pair order, the only one fragkit has.
+inline constexpr const char* kSumOrder = "pair";
 
 struct OutputControl {
     double snapshot_every_travel = 0;       ///< snapshots every this much travel [m]; 0 = none

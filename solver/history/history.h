@@ -28,7 +28,7 @@ namespace fragkit {
 /// Format 2 files still read: what they lack reads as NaN or empty (docs/history-format.md).
 inline constexpr int kHistoryFormatVersion = 3;
 inline constexpr int kOldestHistoryFormat = 2;
-inline constexpr const char* kFragkitVersion = "0.4.0";  // 0.4: wall friction, escape guard
+inline constexpr const char* kFragkitVersion = "0.5.0";  // 0.5: sums in pair order only
 
 /// After the peak, a top-wall load under this share of it is a load drop: the grain has
 /// failed. The run's escape guard watches until then (solver/run/run.cpp) and the post-run
@@ -105,9 +105,10 @@ struct History {
     /// What made it: "fragkit run", or "yade import" / "lammps import" (docs/interop.md),
     /// which carry no walls and no time series.
     std::string source = "fragkit run";
-    /// The order each ball's loads were summed in ([run] sum_order: "reversed" or "pair"), so a
-    /// result can be traced to its rounding; empty for imports and for files written by
-    /// fragkit 0.2 and earlier (which summed in pair order).
+    /// The order each ball's loads were summed in, so a result can be traced to its rounding:
+    /// "pair" (the only order fragkit has), or "reversed" in files of fragkit 0.4 and earlier
+    /// that defaulted to it; empty for imports and for files of fragkit 0.2 and earlier (which
+    /// summed in pair order).
     std::string sum_order;
     /// How the run ended: load_drop | escaped | max_travel | interrupted | error; empty while
     /// it runs, for imports, and in format 2 files.

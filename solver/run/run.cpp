@@ -229,7 +229,6 @@ SolverParams solver_params(const CaseSpec& c) {
     sp.damping = c.damping;
     sp.safety_factor = c.run.safety_factor;
     sp.dt = c.run.dt;
-    sp.reversed_sums = c.run.reversed_sums;
     return sp;
 }
 
@@ -315,7 +314,7 @@ RunStart start_fresh(const CaseSpec& c, const RunOptions& opt, long every,
     History h;
     h.case_name = c.name;
     h.case_text = c.text;
-    h.sum_order = c.run.sum_order();
+    h.sum_order = kSumOrder;
     h.seed = c.packing.seed;
     h.top_wall = c.top_wall();
     h.material = sim.material;
@@ -385,7 +384,6 @@ RunSummary run_case(const CaseSpec& c, const RunOptions& opt) {
     };
     RunSummary sum;
     sum.case_name = c.name;
-    sum.sum_order = c.run.sum_order();
     const long every = opt.checkpoint_path.empty() ? 0 : c.output.checkpoint_every;
     RunStart st = opt.resume ? resume_from_checkpoint(c, opt, stage) : start_fresh(c, opt, every, stage);
     std::unique_ptr<Simulation>& simp = st.sim;

@@ -37,7 +37,7 @@ for k in ["peak_load_N", "travel_at_peak_m", "broken_bonds_tensile", "broken_bon
           "balls", "bonds", "steps", "wall_seconds"]:
     assert k in j, k
 assert j["peak_load_N"] > 10 and j["balls"] > 100 and j["stop_reason"] == "load_drop", j
-assert j["sum_order"] == "reversed", j  # the default; the history records it too
+assert j["sum_order"] == "pair", j  # the one order of the sums; the history records it too
 PY
 [ -s "$T/out/run.h5" ] && [ -s "$T/out/summary.json" ]
 grep -q "fragkit: loading" "$T/run.err"

@@ -63,18 +63,20 @@ TEST(CaseFile, AGrainTooFineForThisMachineIsRefusedBeforePacking) {
     EXPECT_NEAR(run_memory_bytes(7200) / 1e6, 54, 1);
 }
 
-TEST(CaseFile, SumOrderIsPairOrReversed) {
-    EXPECT_TRUE(parse_case(test::small_case_text(), "case.toml").run.reversed_sums);  // default
-    EXPECT_TRUE(parse_case(test::small_case_text() + "sum_order = \"reversed\"\n", "case.toml")
-                    .run.reversed_sums);
-    EXPECT_FALSE(parse_case(test::small_case_text() + "sum_order = \"pair\"\n", "case.toml")
-                     .run.reversed_sums);
+// One order of the sums: a case file may name it, and one that asks for the other is told why
+// not, at its line.
+TEST(CaseFile, SumOrderCanOnlyBePair) {
     const std::string base = test::small_case_text();
-    const std::string e = error_of(base + "sum_order = \"backwards\"\n");
+    EXPECT_NO_THROW(parse_case(base + "sum_order = \"pair\"\n", "case.toml"));
     const auto line = std::count(base.begin(), base.end(), '\n') + 1;  // the appended line
-    EXPECT_NE(e.find("case.toml:" + std::to_string(line) + ":"), std::string::npos) << e;
-    EXPECT_NE(e.find("run.sum_order"), std::string::npos) << e;
-    EXPECT_NE(e.find("pair"), std::string::npos) << e;  // what it may be
+    for (const char* other : {"reversed", "backwards"}) {
+        const std::string e = error_of(base + "sum_order = \"" + other + "\"\n");
+        EXPECT_NE(e.find("case.toml:" + std::to_string(line) + ":"), std::string::npos) << e;
+        EXPECT_NE(e.find("run.sum_order"), std::string::npos) << e;
+        EXPECT_NE(e.find("pair"), std::string::npos) << e;  // what it may be
+    }
+    const std::string e = error_of(base + "sum_order = \"reversed\"\n");
+    EXPECT_NE(e.find("pair order only"), std::string::npos) << e;
 }
 
 TEST(CaseFile, SyntaxErrorNamesLineAndColumn) {

@@ -156,41 +156,12 @@ TEST(Run, HalvingTheWallSpeedChangesThePeakByUnderFivePercent) {
     EXPECT_LT(slow.mean_unbalanced_loading, fast.mean_unbalanced_loading * 1.5);
 }
 
-TEST(Run, ReversedSumsKeepTheGrainAndThePhysicsAndChangeOnlyTheRounding) {
-    // [run] sum_order = "reversed" (SolverParams::reversed_sums, the default) against "pair":
-    // the packing sums in pair order either way, so both runs load the same grain; the runs
-    // themselves round differently, so their histories are not bitwise the same, but it is the
-    // same physics: the peaks agree within the 5% the quasi-static control above allows for
-    // the same grain (which bond fails first, and so the peak of a brittle grain, moves with
-    // the rounding).
-    auto run = [](const std::string& extra, const std::string& name) {
-        const CaseSpec c = parse_case(test::small_case_text(0.01) + extra, name + ".toml");
-        EXPECT_EQ(c.run.reversed_sums, extra.find("reversed") != std::string::npos);
-        RunOptions opt;
-        opt.history_path = temp_path(name + ".h5");
-        return run_case(c, opt);
-    };
-    const RunSummary pair = run("sum_order = \"pair\"\n", "order_pair");
-    const RunSummary reversed = run("sum_order = \"reversed\"\n", "order_reversed");
-    RecordProperty("peak_pair_N", std::to_string(pair.peak_load));
-    RecordProperty("peak_reversed_N", std::to_string(reversed.peak_load));
-    EXPECT_EQ(reversed.packing.porosity, pair.packing.porosity);
-    EXPECT_EQ(reversed.packing.cycles, pair.packing.cycles);
-    EXPECT_EQ(reversed.bonds, pair.bonds);
-    const History a = read_history(temp_path("order_pair.h5"));
-    const History b = read_history(temp_path("order_reversed.h5"));
-    EXPECT_EQ(a.sum_order, "pair");  // each history names the order that made it
-    EXPECT_EQ(b.sum_order, "reversed");
-    EXPECT_NE(a.snapshot("end")->x, b.snapshot("end")->x);
-    EXPECT_NEAR(reversed.peak_load, pair.peak_load, 0.05 * pair.peak_load);
-    EXPECT_EQ(reversed.stop_reason, "load_drop");
-}
-
 TEST(Run, SameCaseSameHistory) {
     run_small(0.05, "repeat_a");
     run_small(0.05, "repeat_b");
     const History a = read_history(temp_path("repeat_a.h5"));
     const History b = read_history(temp_path("repeat_b.h5"));
+    EXPECT_EQ(a.sum_order, "pair");  // the history names the order of the sums
     ASSERT_EQ(a.series.size(), b.series.size());
     for (std::size_t k = 0; k < a.series.size(); ++k) ASSERT_EQ(a.series[k].force, b.series[k].force);
     ASSERT_EQ(a.events.size(), b.events.size());

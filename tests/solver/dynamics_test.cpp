@@ -211,55 +211,45 @@ std::vector<WallDef> closing_plates(const Particles& p, double speed) {
 // A small fracture: a bonded block crushed between two plates until bonds break. Threaded
 // whatever its size (parallel_min_balls = 0), so that with several threads each one has its
 // share of bonds, contacts and balls, and every ball's sum is gathered from stored loads.
-// `reversed`: each ball's loads summed from its last pair (SolverParams::reversed_sums).
-Simulation crushed_block(bool reversed = true) {
+Simulation crushed_block() {
     Particles p = test::fcc_block(4);
     Bonds b = install_bonds(p, 2e-6);
     std::vector<WallDef> plates = closing_plates(p, 0.5);
     Material m;  // Table 1 values
     SolverParams sp;
     sp.parallel_min_balls = 0;
-    sp.reversed_sums = reversed;
     return Simulation(std::move(p), std::move(b), std::move(plates), m, sp);
 }
 
-// Both orders of the sums, each: the first run's hash (the two must differ: the option is in
-// effect and rounds differently).
 TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
-    std::uint64_t first[2] = {0, 0};
-    for (bool reversed : {false, true}) {
-        SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
-        const int saved = omp_get_max_threads();
-        std::vector<std::uint64_t> hashes;
-        std::vector<std::size_t> breaks;
-        for (int threads : {1, 2, 3, 5, 1, 2, 3}) {  // 3, 5: shares of unequal sizes
-            omp_set_num_threads(threads);
-            Simulation sim = crushed_block(reversed);
-            ASSERT_EQ(sim.advance(2000), kStepOk);
-            hashes.push_back(sim.state_hash());
-            breaks.push_back(sim.events.size());
-        }
-        // The thread count changed between steps, as `fragkit study` does when it hands a
-        // finished job's cores to a running one: still the same state.
-        {
-            Simulation sim = crushed_block(reversed);
-            for (int chunk = 0; chunk < 8; ++chunk) {
-                omp_set_num_threads(1 + chunk % 3);
-                ASSERT_EQ(sim.advance(250), kStepOk);
-            }
-            hashes.push_back(sim.state_hash());
-            breaks.push_back(sim.events.size());
-        }
-        omp_set_num_threads(saved);
-        EXPECT_GT(breaks[0], 20u);    // it really fractured, and not all at once
-        EXPECT_LT(breaks[0], 1100u);  // of 1176
-        for (std::size_t k = 1; k < hashes.size(); ++k) {
-            EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
-            EXPECT_EQ(breaks[k], breaks[0]);
-        }
-        first[reversed] = hashes[0];
+    const int saved = omp_get_max_threads();
+    std::vector<std::uint64_t> hashes;
+    std::vector<std::size_t> breaks;
+    for (int threads : {1, 2, 3, 5, 1, 2, 3}) {  // 3, 5: shares of unequal sizes
+        omp_set_num_threads(threads);
+        Simulation sim = crushed_block();
+        ASSERT_EQ(sim.advance(2000), kStepOk);
+        hashes.push_back(sim.state_hash());
+        breaks.push_back(sim.events.size());
     }
-    EXPECT_NE(first[0], first[1]);
+    // The thread count changed between steps, as `fragkit study` does when it hands a
+    // finished job's cores to a running one: still the same state.
+    {
+        Simulation sim = crushed_block();
+        for (int chunk = 0; chunk < 8; ++chunk) {
+            omp_set_num_threads(1 + chunk % 3);
+            ASSERT_EQ(sim.advance(250), kStepOk);
+        }
+        hashes.push_back(sim.state_hash());
+        breaks.push_back(sim.events.size());
+    }
+    omp_set_num_threads(saved);
+    EXPECT_GT(breaks[0], 20u);    // it really fractured, and not all at once
+    EXPECT_LT(breaks[0], 1100u);  // of 1176
+    for (std::size_t k = 1; k < hashes.size(); ++k) {
+        EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
+        EXPECT_EQ(breaks[k], breaks[0]);
+    }
 }
 
 // The threads' pair phase inside another parallel region gets a team of one (OpenMP's nesting
@@ -325,7 +315,7 @@ TEST(Determinism, BreakEventsAreTheSameInOneCallAsInCallsOfOneStep) {
 // Loose balls (no bonds) squeezed between two plates and set moving: their contacts keep
 // closing and opening, so balls are gathered while some of their contacts have just come apart
 // (fn = 0, the stored load stale from the last step they touched).
-Simulation colliding_balls(bool reversed) {
+Simulation colliding_balls() {
     Particles p = test::fcc_block(4, 0.05 * kR);
     for (int b = 0; b < p.size(); ++b)
         p.v.col(b) = 0.5 * Vec3(std::sin(1.3 * b), std::cos(2.1 * b), std::sin(0.7 * b + 1.0));
@@ -333,40 +323,36 @@ Simulation colliding_balls(bool reversed) {
     SolverParams sp;
     sp.parallel_min_balls = 0;
     sp.damping = 0.0;
-    sp.reversed_sums = reversed;
     return Simulation(std::move(p), Bonds{}, std::move(plates), Material{}, sp);
 }
 
 TEST(Determinism, CollidingLooseBallsAreThreadCountIndependent) {
-    for (bool reversed : {false, true}) {
-        SCOPED_TRACE(reversed ? "reversed sums" : "pair order");
-        const int saved = omp_get_max_threads();
-        std::vector<std::uint64_t> hashes;
-        int opened_total = 0;
-        for (int threads : {1, 2, 3}) {
-            omp_set_num_threads(threads);
-            Simulation sim = colliding_balls(reversed);
-            // Count the contacts that were touching one step and apart the next (between
-            // rebuilds, when a contact keeps its index), so the test is known to exercise them.
-            int opened = 0;
-            std::vector<double> last_fn;
-            int last_rebuilds = -1;
-            for (int s = 0; s < 1500; ++s) {
-                ASSERT_EQ(sim.advance(1), kStepOk);
-                if (sim.neighbour_rebuilds() == last_rebuilds)
-                    for (int c = 0; c < sim.contacts.size(); ++c)
-                        opened += last_fn[c] > 0.0 && sim.contacts.fn[c] == 0.0;
-                last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
-                last_rebuilds = sim.neighbour_rebuilds();
-            }
-            if (threads == 1) opened_total = opened;
-            hashes.push_back(sim.state_hash());
+    const int saved = omp_get_max_threads();
+    std::vector<std::uint64_t> hashes;
+    int opened_total = 0;
+    for (int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        Simulation sim = colliding_balls();
+        // Count the contacts that were touching one step and apart the next (between
+        // rebuilds, when a contact keeps its index), so the test is known to exercise them.
+        int opened = 0;
+        std::vector<double> last_fn;
+        int last_rebuilds = -1;
+        for (int s = 0; s < 1500; ++s) {
+            ASSERT_EQ(sim.advance(1), kStepOk);
+            if (sim.neighbour_rebuilds() == last_rebuilds)
+                for (int c = 0; c < sim.contacts.size(); ++c)
+                    opened += last_fn[c] > 0.0 && sim.contacts.fn[c] == 0.0;
+            last_fn.assign(sim.contacts.fn.begin(), sim.contacts.fn.end());
+            last_rebuilds = sim.neighbour_rebuilds();
         }
-        omp_set_num_threads(saved);
-        EXPECT_GT(opened_total, 100);  // contacts really came apart, many times
-        for (std::size_t k = 1; k < hashes.size(); ++k)
-            EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
+        if (threads == 1) opened_total = opened;
+        hashes.push_back(sim.state_hash());
     }
+    omp_set_num_threads(saved);
+    EXPECT_GT(opened_total, 100);  // contacts really came apart, many times
+    for (std::size_t k = 1; k < hashes.size(); ++k)
+        EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
 }
 
 }  // namespace
