@@ -331,17 +331,22 @@ std::string progress_tag(Study& st) {
     return buf;
 }
 
-// Run job k; a finished one (its history reads whole) is skipped, so an interrupted study
-// resumes.
+// Run job k; a finished one (its history reads whole, and was made from this case text by
+// this fragkit) is skipped, so an interrupted study resumes.
 TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
     Job& j = st.jobs[k];
     if (fs::exists(j.dir / "summary.json") && fs::exists(j.dir / "run.h5")) {
-        // Finished only if its history reads whole: a damaged file, or one of an older
-        // format, is run again rather than reported as a result.
+        // Finished only if its history reads whole and is this case's by this fragkit: a
+        // damaged file, one of an older format, one of a case file edited since, or one that
+        // another fragkit version made (its results may differ) is run again rather than
+        // reported as a result.
         std::string why;
         try {
             const History old = read_history((j.dir / "run.h5").string());
             if (!old.snapshot("end")) why = "it has no end snapshot";
+            else if (old.case_text != j.spec.text) why = "its case file has changed since it ran";
+            else if (old.fragkit_version != kFragkitVersion)
+                why = "it was made by fragkit " + old.fragkit_version + ", this is " + kFragkitVersion;
         } catch (const HistoryError& e) {
             why = e.what();
         }

@@ -516,6 +516,13 @@ struct Reader {
         Handle a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
         Handle type(H5Aget_type(a), H5Tclose);
         if (H5Tget_class(type) != H5T_STRING) fail(std::string("attribute ") + name + " is not text");
+        if (H5Tis_variable_str(type) > 0) {  // as h5py writes a str: a user may have edited one
+            char* p = nullptr;
+            if (H5Aread(a, type, &p) < 0) fail(std::string("bad attribute ") + name);
+            std::string s = p ? p : "";
+            H5free_memory(p);
+            return s;
+        }
         const std::size_t n = H5Tget_size(type);
         std::string s(n, '\0');
         if (H5Aread(a, type, s.data()) < 0) fail(std::string("bad attribute ") + name);

@@ -83,6 +83,23 @@ $PY -c "import json,sys; j=json.load(open('$T/third.json')); assert j['skipped']
 grep -q "diametral_plate: running it again" "$T/third.err"
 "$F" fragments "$T/report/cases/diametral_plate/run.h5" > /dev/null
 echo "ok: a damaged history is run again"
+# A case file edited since its run is not finished either: its old history is not its result.
+sed -i 's/speed = 0.01/speed = 0.011/' "$T/cases/diametral_linear.toml"
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/fourth.json" 2> "$T/fourth.err"
+$PY -c "import json,sys; j=json.load(open('$T/fourth.json')); assert j['skipped']==3 and j['failed']==0, j"
+grep -q "diametral_linear: running it again: its case file has changed since it ran" "$T/fourth.err"
+sed -i 's/speed = 0.011/speed = 0.01/' "$T/cases/diametral_linear.toml"
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/fifth.json" 2> "$T/fifth.err"
+grep -q "diametral_linear: running it again: its case file has changed since it ran" "$T/fifth.err"
+# Nor is a history that another fragkit version made: its results may differ from this one's.
+$PY - "$T/report/cases/diametral_linear/run.h5" <<'PY'
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    f.attrs["fragkit_version"] = "0.4.0"
+PY
+"$F" study "$T/cases" -o "$T/report" --seeds 1 --json > "$T/sixth.json" 2> "$T/sixth.err"
+grep -q "diametral_linear: running it again: it was made by fragkit 0.4.0" "$T/sixth.err"
+echo "ok: a history of an edited case file or of another fragkit version is run again"
 # Several packings per case, three by default: mean, spread and 95% interval per
 # configuration, a Weibull fit of the peaks, and findings that name a step only where the
 # intervals resolve it. A case that reads its packing from a file has one packing: it runs once.
