@@ -385,10 +385,10 @@ void Simulation::ball_sums(int b_lo, int b_hi, bool gather) {
         if (gather) {
             // The stored loads of the ball's pairs in the sums' order, as the one-thread pass
             // adds them: its bonds, then its ball contacts; in pair order, each list's j pairs
-            // and then its i pairs (Incidence). A contact
-            // with fn = 0 has a stale load and none added there: apart, or at exactly zero gap,
-            // where the Coulomb limit mu fn = 0 clears the shear force too, so its components
-            // would be +0 or -0, which leave a sum begun at +0 as it is.
+            // and then its i pairs (Incidence). A contact with fn = 0 has a stale load and none
+            // added there: apart, or at exactly zero gap, where the Coulomb limit mu fn = 0
+            // clears the shear force too, so its components would be +0 or -0, which leave a
+            // sum begun at +0 as it is.
             Vec3 f = Vec3::Zero(), t = Vec3::Zero();
             auto bond_j = [&](int p) {
                 f += bond_load_[p].f_j;

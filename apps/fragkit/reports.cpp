@@ -173,7 +173,7 @@ json summary_json(const RunSummary& s, const std::string& history) {
                         {"neighbour_rebuilds", s.neighbour_rebuilds},
                         {"wall_seconds", s.wall_seconds},
                         {"stop_reason", s.stop_reason},
-                        {"sum_order", s.sum_order},
+                        {"sum_order", kSumOrder},
                         {"mean_unbalanced_ratio_loading", s.mean_unbalanced_loading},
                         {"max_unbalanced_ratio_loading", s.max_unbalanced_loading},
                         {"drift_at_peak_m", s.drift_at_peak},

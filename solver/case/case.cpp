@@ -387,7 +387,7 @@ CaseSpec parse_case(const std::string& text, const std::string& path) {
         r.sample_every = k.integer("sample_every", r.sample_every, 1, 1000000);
         r.settle_steps = k.integer("settle_steps", r.settle_steps, 0, 100000000);
         // Case files may still name the order of the sums; fragkit has one (kSumOrder).
-        if (k.text("sum_order", kSumOrder, {"pair", "reversed"}) != kSumOrder)
+        if (k.text("sum_order", kSumOrder) != kSumOrder)
             k.fail(k.get("sum_order"), "sum_order",
                    "fragkit sums each ball's loads in pair order only: remove the key or set "
                    "it to \"pair\" (a history whose /sum_order is \"reversed\" still reads, "

@@ -57,7 +57,6 @@ struct WallSummary {
 struct RunSummary {
     /// stop: load_drop | escaped | max_travel | interrupted | error
     std::string case_name, stop_reason;
-    std::string sum_order = kSumOrder;   ///< the order of the sums (case.h), as histories record it
     double peak_load = 0, travel_at_peak = 0;
     int broken_tensile = 0, broken_shear = 0, balls = 0, bonds = 0;
     long steps = 0;
