@@ -2,7 +2,7 @@
 # Install every Debian 12 package fragkit needs to build, test and render (run as root).
 # Idempotent: packages already present are left alone, so it is cheap on a prepared machine.
 set -euo pipefail
-packages=(cmake g++ make pkg-config libeigen3-dev libcgal-dev libhdf5-dev hdf5-tools
+packages=(cmake g++ make binutils pkg-config libeigen3-dev libcgal-dev libhdf5-dev hdf5-tools
           libgtest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri python3-h5py
           python3-dev python3-numpy pybind11-dev python3-pytest
