@@ -96,8 +96,7 @@ Packed lattice(const PackingParams& p) {
     Packed out;
     const double r = p.ball_radius;
     const std::vector<Vec3> x = bench::fcc_cylinder_centres(p.diameter, p.height, r);
-    // Memory in the order every specimen has (neighbours together), as make_packing leaves it.
-    for (int k : spatial_order(x, 2 * r)) out.centres.push_back(x[k]);
+    out.centres = x;
     out.radii.assign(out.centres.size(), r);
     return out;
 }
@@ -123,7 +122,18 @@ int main(int argc, char** argv) {
     }
     PackingParams p;
     p.diameter = p.height = diameter;
-    const Packed k = use_lattice ? lattice(p) : pack(p, cache);
+    Packed k = use_lattice ? lattice(p) : pack(p, cache);
+    // Memory in the order a run gives its packing (spatial_order, as solver/run/run.cpp).
+    {
+        Packed sorted = k;
+        sorted.centres.clear();
+        sorted.radii.clear();
+        for (int q : spatial_order(k.centres, 2 * k.radii[0])) {
+            sorted.centres.push_back(k.centres[q]);
+            sorted.radii.push_back(k.radii[q]);
+        }
+        k = std::move(sorted);
+    }
     const Particles balls = Particles::make(k.centres, k.radii, p.density);
     const auto tb = Clock::now();
     Bonds bonds = install_bonds(balls, 2e-6);

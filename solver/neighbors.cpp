@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "particles.h"
 
@@ -120,12 +121,26 @@ std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell) {
     const int n = static_cast<int>(centres.size());
     std::vector<int> order(n);
     if (n == 0) return order;
-    Vec3 lo = centres[0];
-    for (const Vec3& x : centres) lo = lo.cwiseMin(x);
-    std::vector<std::array<long, 3>> key(n);
+    Vec3 lo = centres[0], hi = centres[0];
+    for (const Vec3& x : centres) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    // Columns of at most kMaxTileCells cells across x and y, as even as they can be. Cells run
+    // (z, y, x) within a column, so the pairs' partners lie about one layer of the column
+    // ahead: tile^2 cells. A 240 mm grain of 3 mm balls is 80 cells across; in one column a
+    // layer is ~5,700 balls, and the balls between a pair's two reads (~700 kB of motion and
+    // sums, plus the bonds' and contacts' streams) no longer fit a 1 MB L2. In columns 40
+    // cells wide a 460,800-ball grain steps 1.38x as fast on one thread; 27 to 60 cells are
+    // within 5% of that (bench/README.md, the scale benchmark).
+    long tiles[2], width[2];
+    for (int d = 0; d < 2; ++d) {
+        const long cells = static_cast<long>(std::floor((hi[d] - lo[d]) / cell)) + 1;
+        tiles[d] = (cells + kMaxTileCells - 1) / kMaxTileCells;
+        width[d] = (cells + tiles[d] - 1) / tiles[d];
+    }
+    std::vector<std::array<long, 5>> key(n);
     for (int k = 0; k < n; ++k) {
         const Vec3 c = ((centres[k] - lo) / cell).array().floor();
-        key[k] = {static_cast<long>(c.z()), static_cast<long>(c.y()), static_cast<long>(c.x())};
+        const long cx = static_cast<long>(c.x()), cy = static_cast<long>(c.y());
+        key[k] = {cy / width[1], cx / width[0], static_cast<long>(c.z()), cy, cx};
         order[k] = k;
     }
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });

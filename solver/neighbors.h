@@ -55,11 +55,16 @@ private:
 /// by (i, j). The order does not depend on the thread count.
 void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<int, int>>& out);
 
-/// A permutation of the balls that puts neighbours near each other in memory: balls ordered
-/// by cell (z, then y, then x) of a grid with cells `cell` wide [m]. Pair kernels read both
-/// balls of a pair; in file order (random for most packings) every read misses the cache and
-/// two threads slow each other down.
+/// A permutation of the balls that puts neighbours near each other in memory. The balls' box
+/// is cut across x and y into columns at most kMaxTileCells cells wide; the columns run in
+/// (y, x) order, and within a column the balls go by cell (z, then y, then x) of a grid with
+/// cells `cell` wide [m]. A box at most kMaxTileCells cells across in x and y is one column:
+/// plain (z, y, x) cell order. Pair kernels read both balls of a pair; in file order (random
+/// for most packings) every read misses the cache and two threads slow each other down.
 std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell);
+
+/// The widest column of spatial_order, in cells: 120 mm of 3 mm balls.
+inline constexpr long kMaxTileCells = 40;
 
 template <class Skip>
 double CellGrid::clearance(int i, double limit, Skip skip) const {

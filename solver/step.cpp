@@ -64,6 +64,51 @@ template <class L>
     }
 }
 
+// From this many balls on, the pair stages prefetch the balls that their next block of pairs
+// reaches first (BallsAhead). In a grain whose balls outgrow the caches, a pair's farther ball
+// is fetched from memory the first time a pair reaches it, and the hardware's prefetchers do
+// not see that stream coming: prefetching it made the one-thread step of a 460,800-ball
+// grain 8% faster (and a 542,607-ball lattice 6%), where it cost a 57,600-ball grain 3% and
+// the 7,200-ball reference grain 5% (bench/README.md, the scale benchmark).
+constexpr int kBallsAheadFrom = 100'000;
+
+// Prefetches, for a list of pairs sorted by (i, j), the motion (x, v, w) and, where the stage
+// adds to them, the sums (f, t) of the balls up to the farthest near partner of the pairs
+// about to run. "Near" leaves out the few pairs whose partner lies in another column of
+// spatial_order (a whole column ahead): following those would fetch a column early. Each
+// cache line is asked for once, as the front passes it. Prefetches change no value.
+class BallsAhead {
+public:
+    BallsAhead(const double* x, const double* v, const double* w, double* f, double* t, int first)
+        : x_(x), v_(v), w_(w), f_(f), t_(t), front_(first) {}
+
+    /// The pairs [lo, hi) of (pi, pj) are next.
+    void reach(const int* pi, const int* pj, int lo, int hi) {
+        constexpr int kNear = 8192;  // balls; a column's layer is at most ~1,900 (kMaxTileCells)
+        int top = front_;
+#pragma omp simd reduction(max : top)
+        for (int p = lo; p < hi; ++p) top = std::max(top, pj[p] - pi[p] < kNear ? pj[p] : 0);
+        // Lines of the 3-vector arrays (24 bytes a ball) from the front's to top's.
+        const long first = 24L * (front_ + 1) / 64, last = (24L * (top + 1) + 63) / 64;
+        for (long l = first; l < last; ++l) {
+            const long o = 8 * l;  // doubles
+            __builtin_prefetch(x_ + o, 0);
+            __builtin_prefetch(v_ + o, 0);
+            __builtin_prefetch(w_ + o, 0);
+            if (f_) {
+                __builtin_prefetch(f_ + o, 1);
+                __builtin_prefetch(t_ + o, 1);
+            }
+        }
+        front_ = top;
+    }
+
+private:
+    const double *x_, *v_, *w_;
+    double *f_, *t_;
+    int front_;
+};
+
 }  // namespace
 
 std::uint32_t Simulation::advance(long steps) {
@@ -222,6 +267,9 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
     if (uniform) lanes.section = make_lane_section(bp, cp, r0, r0);
     BondLaneSection mixed{};  // mixed radii: the last pair's section, often the next one's too
     mixed.ri = mixed.rj = -1.0;
+    BallsAhead balls_ahead(x, v, w, sum ? ball_f : nullptr, sum ? ball_t : nullptr,
+                           blk_lo < blk_hi ? bi[blk_lo * BondLanes::kWidth] : 0);
+    BallsAhead* ahead = balls.size() >= kBallsAheadFrom ? &balls_ahead : nullptr;
     // Blocks and lanes run in pair order, the sums' order.
     for (int blk = blk_lo; blk < blk_hi; ++blk) {
         const int b0 = blk * BondLanes::kWidth;
@@ -236,6 +284,8 @@ void Simulation::bond_forces(int blk_lo, int blk_hi, bool sum,
         if (blk + 1 < blk_hi) {
             const char* p = reinterpret_cast<const char*>(&bonds.forces[blk + 1]);
             for (std::size_t o = 0; o < sizeof(BondForceBlock); o += 64) __builtin_prefetch(p + o, 1);
+            if (ahead) ahead->reach(bi, bj, (blk + 1) * BondLanes::kWidth,
+                                    std::min(nb, (blk + 2) * BondLanes::kWidth));
         }
         // Stage the balls' motion lane by lane; the bonds' forces are used where they lie.
         for (int k = 0; k < lanes.count; ++k) {

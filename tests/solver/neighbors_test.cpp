@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <random>
 
 #include "solver/builders.h"
@@ -69,6 +73,66 @@ TEST(Neighbors, DebrisFarAwayIsStillPairedExactly) {
     for (const auto& [i, j] : brute) stray_pairs += i >= 2000;
     ASSERT_GE(stray_pairs, 20);  // the far pairs, and edge strays touching the cluster
     EXPECT_EQ(found, brute);
+}
+
+// The 60 mm grain of 3 mm balls is 20 cells across: one column, so its order is plain
+// (z, y, x) cell order, the order every reference result was computed in.
+TEST(SpatialOrder, AGrainOneColumnWideIsInPlainCellOrder) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 0.06);
+    std::vector<Vec3> x;
+    for (int k = 0; k < 4000; ++k) x.emplace_back(u(rng), u(rng), u(rng));
+    const double cell = 0.003;
+    auto key = [&](int k) {
+        const Vec3 c = ((x[k] - Vec3::Zero()) / cell).array().floor();
+        return std::array<long, 3>{long(c.z()), long(c.y()), long(c.x())};
+    };
+    std::vector<int> plain(x.size());
+    for (int k = 0; k < int(x.size()); ++k) plain[k] = k;
+    // Cells measured from the smallest coordinate, as spatial_order does.
+    Vec3 lo = x[0];
+    for (const Vec3& p : x) lo = lo.cwiseMin(p);
+    for (Vec3& p : x) p -= lo;
+    std::stable_sort(plain.begin(), plain.end(), [&](int a, int b) { return key(a) < key(b); });
+    EXPECT_EQ(spatial_order(x, cell), plain);
+}
+
+// A box 100 x 50 cells across and 6 high, a ball at each cell's centre: columns of 34 x 25 cells (3 x 2
+// of them, as even as they can be). The order visits each column whole, and within one a
+// ball's neighbour in the layer above comes one column layer later: 34 * 25 balls, not the
+// box's 100 * 50.
+TEST(SpatialOrder, AWideGrainRunsInColumnsSoALayerAboveIsNear) {
+    static_assert(kMaxTileCells == 40, "the columns below are those of 40-cell tiles");
+    const int nx = 100, ny = 50, nz = 6;
+    std::vector<Vec3> x;
+    for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y)
+            for (int xx = 0; xx < nx; ++xx) x.emplace_back(xx + 0.5, y + 0.5, z + 0.5);
+    std::mt19937 rng(8);
+    std::shuffle(x.begin(), x.end(), rng);
+    const std::vector<int> order = spatial_order(x, 1.0);
+    ASSERT_EQ(order.size(), x.size());
+    std::vector<int> rank(x.size(), -1);
+    for (int r = 0; r < int(order.size()); ++r) rank[order[r]] = r;
+    ASSERT_EQ(std::count(rank.begin(), rank.end(), -1), 0);  // a permutation
+    auto cell = [&](int k, int d) { return int(std::floor(x[k][d])); };
+    auto column = [&](int k) { return (cell(k, 1) / 25) * 3 + cell(k, 0) / 34; };
+    int last_column = -1;
+    for (int r = 0; r < int(order.size()); ++r) {
+        const int c = column(order[r]);
+        ASSERT_GE(c, last_column) << "a column is visited in two parts";
+        last_column = c;
+    }
+    EXPECT_EQ(last_column, 5);
+    // Ball at cell (x, y, z) and its neighbour at (x, y, z + 1).
+    std::map<std::array<int, 3>, int> at;
+    for (int k = 0; k < int(x.size()); ++k) at[{cell(k, 0), cell(k, 1), cell(k, 2)}] = k;
+    for (const auto& [c, k] : at) {
+        if (c[2] + 1 >= nz) continue;
+        const int up = at.at({c[0], c[1], c[2] + 1});
+        const int width_x = c[0] / 34 == 2 ? nx - 68 : 34, width_y = c[1] / 25 == 1 ? ny - 25 : 25;
+        ASSERT_EQ(rank[up] - rank[k], width_x * width_y);
+    }
 }
 
 TEST(Bonds, InstalledOnEveryPairWithinTheGapAndNoOther) {
