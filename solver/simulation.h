@@ -40,6 +40,10 @@ struct SolverParams {
     int parallel_min_balls = 2048;
 };
 
+/// From this many balls on, the bond stage prefetches the balls its next block of bonds reaches
+/// first (step.cpp, BallsAhead). Prefetches change no value.
+inline constexpr int kBallsAheadFrom = 100'000;
+
 /// Problems found during a step (error channel (c) of style.md). Each bit names a remedy.
 enum StepStatus : std::uint32_t {
     kStepOk = 0,

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "solver/builders.h"
+#include "solver/neighbors.h"
 
 namespace fragkit {
 namespace {
@@ -250,6 +251,31 @@ TEST(Determinism, FractureRunIsBitwiseRepeatableAndThreadCountIndependent) {
         EXPECT_EQ(hashes[k], hashes[0]) << "run " << k;
         EXPECT_EQ(breaks[k], breaks[0]);
     }
+}
+
+// A grain past kBallsAheadFrom and wider than a column of spatial_order (48 cells across, so
+// two columns), in the order a run gives it: its bond stage prefetches balls ahead, at one
+// thread with the sums and at two without. The state is still the same at 1, 2 and 3 threads.
+TEST(Determinism, AGrainLargeEnoughToPrefetchIsThreadCountIndependent) {
+    const Particles block = test::cubic_block(48, 48, 48);
+    ASSERT_GE(block.size(), kBallsAheadFrom);
+    std::vector<Vec3> x;
+    for (int b = 0; b < block.size(); ++b) x.emplace_back(block.x.col(b));
+    std::vector<Vec3> sorted;
+    for (int k : spatial_order(x, 2 * test::kR)) sorted.push_back(x[k]);
+    const Particles p = Particles::make(sorted, std::vector<double>(sorted.size(), test::kR),
+                                        test::kDensity);
+    const int saved = omp_get_max_threads();
+    std::vector<std::uint64_t> hashes;
+    for (int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        Simulation sim(p, install_bonds(p, 2e-6), closing_plates(p, 5.0), Material{}, SolverParams{});
+        ASSERT_EQ(sim.advance(30), kStepOk);
+        hashes.push_back(sim.state_hash());
+    }
+    omp_set_num_threads(saved);
+    EXPECT_EQ(hashes[1], hashes[0]);
+    EXPECT_EQ(hashes[2], hashes[0]);
 }
 
 // The threads' pair phase inside another parallel region gets a team of one (OpenMP's nesting
