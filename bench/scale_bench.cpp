@@ -123,17 +123,8 @@ int main(int argc, char** argv) {
     PackingParams p;
     p.diameter = p.height = diameter;
     Packed k = use_lattice ? lattice(p) : pack(p, cache);
-    // Memory in the order a run gives its packing (spatial_order, as solver/run/run.cpp).
-    {
-        Packed sorted = k;
-        sorted.centres.clear();
-        sorted.radii.clear();
-        for (int q : spatial_order(k.centres, 2 * k.radii[0])) {
-            sorted.centres.push_back(k.centres[q]);
-            sorted.radii.push_back(k.radii[q]);
-        }
-        k = std::move(sorted);
-    }
+    // Memory in the order a run gives its packing (as solver/run/run.cpp).
+    sort_spatially(k.centres, k.radii, 2 * k.radii[0]);
     const Particles balls = Particles::make(k.centres, k.radii, p.density);
     const auto tb = Clock::now();
     Bonds bonds = install_bonds(balls, 2e-6);

@@ -227,17 +227,11 @@ int main(int argc, char** argv) {
         what = "FCC cylinder D=60 mm H=" + std::to_string(height * 1e3) + " mm";
     } else {
         try {
-            const BallList list = read_ball_list(packing, AxisMap::YToZ);
+            BallList list = read_ball_list(packing, AxisMap::YToZ);
             // Packings come in file order; put neighbours together in memory, as fragkit does
             // with every specimen it builds.
-            const std::vector<int> order = spatial_order(list.centres, 2 * kR);
-            std::vector<Vec3> centres;
-            std::vector<double> radii;
-            for (int k : order) {
-                centres.push_back(list.centres[k]);
-                radii.push_back(list.radii[k]);
-            }
-            balls = Particles::make(centres, radii, 2400.0);
+            sort_spatially(list.centres, list.radii, 2 * kR);
+            balls = Particles::make(list.centres, list.radii, 2400.0);
             what = packing;
         } catch (const InputError& e) {
             std::fprintf(stderr, "%s\n(use --fcc for a lattice specimen)\n", e.what());

@@ -147,4 +147,17 @@ std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell) {
     return order;
 }
 
+void sort_spatially(std::vector<Vec3>& centres, std::vector<double>& radii, double cell) {
+    std::vector<Vec3> c;
+    std::vector<double> r;
+    c.reserve(centres.size());
+    r.reserve(radii.size());
+    for (int k : spatial_order(centres, cell)) {
+        c.push_back(centres[k]);
+        r.push_back(radii[k]);
+    }
+    centres.swap(c);
+    radii.swap(r);
+}
+
 }  // namespace fragkit

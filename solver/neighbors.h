@@ -63,6 +63,9 @@ void find_pairs(const Particles& balls, double max_gap, std::vector<std::pair<in
 /// for most packings) every read misses the cache and two threads slow each other down.
 std::vector<int> spatial_order(const std::vector<Vec3>& centres, double cell);
 
+/// Balls (centres and their radii) put in spatial_order, in place.
+void sort_spatially(std::vector<Vec3>& centres, std::vector<double>& radii, double cell);
+
 /// The widest column of spatial_order, in cells: 120 mm of 3 mm balls.
 inline constexpr long kMaxTileCells = 40;
 

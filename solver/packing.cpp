@@ -152,17 +152,7 @@ Packing make_packing(const PackingParams& params, const LinearContact::Params& c
         radii.push_back(r);
         centres.push_back(random_point(params, r, rng));
     }
-    {
-        const std::vector<int> order = spatial_order(centres, 2 * r0);
-        std::vector<Vec3> c2;
-        std::vector<double> r2;
-        for (int k : order) {
-            c2.push_back(centres[k]);
-            r2.push_back(radii[k]);
-        }
-        centres.swap(c2);
-        radii.swap(r2);
-    }
+    sort_spatially(centres, radii, 2 * r0);
 
     // Frictionless during genesis, so the balls slide into a dense arrangement.
     Material m;

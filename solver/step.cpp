@@ -64,15 +64,14 @@ template <class L>
     }
 }
 
-// kBallsAheadFrom (simulation.h): in a grain whose balls outgrow the caches, a pair's farther
-// ball is fetched from memory the first time a pair reaches it, and the hardware's prefetchers
-// do not see that stream coming. Prefetching it made the one-thread step of a 460,800-ball
-// grain 8% faster (and a 542,607-ball lattice 6%), where it cost a 57,600-ball grain 3% and
-// the 7,200-ball reference grain 5%, hence the threshold (bench/README.md, the scale
-// benchmark).
 // Prefetches, for a list of pairs sorted by (i, j), the motion (x, v, w) and, where the stage
 // adds to them, the sums (f, t) of the balls up to the farthest near partner of the pairs
-// about to run. "Near" leaves out the few pairs whose partner lies in another column of
+// about to run. In a grain whose balls outgrow the caches, a pair's farther ball is fetched
+// from memory the first time a pair reaches it, and the hardware's prefetchers do not see that
+// stream coming. Asking ahead made the one-thread step of a 460,800-ball grain 8% faster (and
+// a 542,607-ball lattice 6%), where it cost a 57,600-ball grain 3% and the 7,200-ball
+// reference grain 5%, hence kBallsAheadFrom (simulation.h; bench/README.md, the scale
+// benchmark). "Near" leaves out the few pairs whose partner lies in another column of
 // spatial_order (a whole column ahead): following those would fetch a column early. Each
 // cache line is asked for once, as the front passes it. Prefetches change no value.
 class BallsAhead {

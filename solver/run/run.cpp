@@ -147,12 +147,8 @@ Packing grain_packing(const CaseSpec& c, const PackingProgress& progress) {
         raw.report.balls = static_cast<int>(raw.centres.size());
     }
     // 1. Neighbours together in memory.
-    Packing p;
-    p.report = raw.report;
-    for (int k : spatial_order(raw.centres, 2 * raw.radii[0])) {
-        p.centres.push_back(raw.centres[k]);
-        p.radii.push_back(raw.radii[k]);
-    }
+    Packing p = raw;
+    sort_spatially(p.centres, p.radii, 2 * raw.radii[0]);
     // 2. Centred on the z axis (the loading walls are placed about it); 3. rotated about z.
     Vec3 mean = Vec3::Zero();
     for (const Vec3& x : p.centres) mean += x;

@@ -261,10 +261,9 @@ TEST(Determinism, AGrainLargeEnoughToPrefetchIsThreadCountIndependent) {
     ASSERT_GE(block.size(), kBallsAheadFrom);
     std::vector<Vec3> x;
     for (int b = 0; b < block.size(); ++b) x.emplace_back(block.x.col(b));
-    std::vector<Vec3> sorted;
-    for (int k : spatial_order(x, 2 * test::kR)) sorted.push_back(x[k]);
-    const Particles p = Particles::make(sorted, std::vector<double>(sorted.size(), test::kR),
-                                        test::kDensity);
+    std::vector<double> radii(x.size(), test::kR);
+    sort_spatially(x, radii, 2 * test::kR);
+    const Particles p = Particles::make(x, radii, test::kDensity);
     const int saved = omp_get_max_threads();
     std::vector<std::uint64_t> hashes;
     for (int threads : {1, 2, 3}) {

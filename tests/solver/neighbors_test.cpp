@@ -82,23 +82,23 @@ TEST(SpatialOrder, AGrainOneColumnWideIsInPlainCellOrder) {
     std::uniform_real_distribution<double> u(0.0, 0.06);
     std::vector<Vec3> x;
     for (int k = 0; k < 4000; ++k) x.emplace_back(u(rng), u(rng), u(rng));
+    // Cells measured from the smallest coordinate, as spatial_order does: moved to the origin.
+    Vec3 lo = x[0];
+    for (const Vec3& p : x) lo = lo.cwiseMin(p);
+    for (Vec3& p : x) p -= lo;
     const double cell = 0.003;
     auto key = [&](int k) {
-        const Vec3 c = ((x[k] - Vec3::Zero()) / cell).array().floor();
+        const Vec3 c = (x[k] / cell).array().floor();
         return std::array<long, 3>{long(c.z()), long(c.y()), long(c.x())};
     };
     std::vector<int> plain(x.size());
     for (int k = 0; k < int(x.size()); ++k) plain[k] = k;
-    // Cells measured from the smallest coordinate, as spatial_order does.
-    Vec3 lo = x[0];
-    for (const Vec3& p : x) lo = lo.cwiseMin(p);
-    for (Vec3& p : x) p -= lo;
     std::stable_sort(plain.begin(), plain.end(), [&](int a, int b) { return key(a) < key(b); });
     EXPECT_EQ(spatial_order(x, cell), plain);
 }
 
-// A box 100 x 50 cells across and 6 high, a ball at each cell's centre: columns of 34 x 25 cells (3 x 2
-// of them, as even as they can be). The order visits each column whole, and within one a
+// A box 100 x 50 cells across and 6 high, a ball at each cell's centre: columns of 34 x 25
+// cells (3 x 2 of them, as even as they can be). The order visits each column whole, and within one a
 // ball's neighbour in the layer above comes one column layer later: 34 * 25 balls, not the
 // box's 100 * 50.
 TEST(SpatialOrder, AWideGrainRunsInColumnsSoALayerAboveIsNear) {
