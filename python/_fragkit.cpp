@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -263,6 +264,49 @@ std::string run(const std::string& text, const std::string& path, const std::str
     return j.dump();
 }
 
+std::atomic<bool> g_study_stop{false};
+extern "C" void on_study_signal(int) { g_study_stop = true; }
+
+// Python sees a signal only between bytecodes on its main thread, and a study holds that
+// thread for hours. So while it runs (on the main thread), SIGINT goes to a C handler that
+// stops the study (StudyArgs::stop: the runs going are flushed as interrupted and rerun by
+// the next call); afterwards Python's own handler is put back and the signal raised again for
+// it, so Ctrl-C raises KeyboardInterrupt (or runs the user's handler) once the study has
+// stopped. Rendering stays on the calling thread, where the render context is current.
+std::string study_from_python(const std::string& dir, const std::string& out, int jobs, int seeds) {
+    study::StudyArgs a;
+    a.dir = dir, a.out = out, a.jobs = jobs, a.seeds = seeds;
+    const py::module_ threading = py::module_::import("threading");
+    const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+    struct sigaction ours {}, python {};
+    if (main_thread) {
+        g_study_stop = false;
+        a.stop = &g_study_stop;
+        ours.sa_handler = on_study_signal;
+        sigemptyset(&ours.sa_mask);
+        sigaction(SIGINT, &ours, &python);
+    }
+    nlohmann::json report;
+    std::exception_ptr failure;
+    {
+        py::gil_scoped_release nogil;
+        try {
+            report = study::run_study(a);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    }
+    if (main_thread) {
+        sigaction(SIGINT, &python, nullptr);
+        if (g_study_stop) {
+            std::raise(SIGINT);
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);  // a handler that did not raise: StudyInterrupted
+    return report.dump();
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_fragkit, m) {
@@ -408,15 +452,6 @@ PYBIND11_MODULE(_fragkit, m) {
     });
     m.def("case_with_value", &with_value);
     m.def("case_table", [](const std::string& text) { return to_python(parse(text)); });
-    m.def("study", [](const std::string& dir, const std::string& out, int jobs, int seeds) {
-        study::StudyArgs a;
-        a.dir = dir, a.out = out, a.jobs = jobs, a.seeds = seeds;
-        nlohmann::json report;
-        {
-            py::gil_scoped_release nogil;
-            report = study::run_study(a);
-        }
-        return report.dump();
-    });
+    m.def("study", &study_from_python);
     m.def("run", &run, py::arg("text"), py::arg("path"), py::arg("out_dir"), py::arg("threads"), py::arg("progress"));
 }

@@ -63,8 +63,9 @@ std::string packing_key(const CaseSpec& c) {
 // Each worker's OpenMP thread count is `threads`, or its share of the cores among the workers
 // still busy if that is more, and `threads_now()` tells a running case when that share has
 // grown: the last cases of a study then get the cores of the workers that have run out of work,
-// instead of leaving them idle (a case's result does not depend on its thread count).
-void parallel(int n, int jobs, int threads, int cores,
+// instead of leaving them idle (a case's result does not depend on its thread count). Once
+// `stop` is set, no worker starts another.
+void parallel(int n, int jobs, int threads, int cores, const std::atomic<bool>* stop,
               const std::function<void(int, const std::function<int()>&)>& work) {
     std::atomic<int> next{0};
     const int workers = std::max(1, std::min(jobs, n));
@@ -76,7 +77,7 @@ void parallel(int n, int jobs, int threads, int cores,
     for (int j = 0; j < workers; ++j)
         pool.emplace_back([&] {
             omp_set_num_threads(share());
-            for (int k; (k = next++) < n;) work(k, share);
+            for (int k; !(stop && stop->load()) && (k = next++) < n;) work(k, share);
             --busy;
         });
     for (std::thread& t : pool) t.join();
@@ -317,7 +318,7 @@ std::string packing_failure(const std::string& file) {
 
 void build_packings(Study& st) {
     const std::vector<PackingTask> tasks = assign_packings(st);
-    parallel(static_cast<int>(tasks.size()), st.njobs, st.threads, st.cores,
+    parallel(static_cast<int>(tasks.size()), st.njobs, st.threads, st.cores, st.args.stop,
              [&](int k, const auto&) { build_packing(st, tasks[k]); });
 }
 
@@ -364,9 +365,16 @@ TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
     RunOptions opt;
     opt.history_path = (j.dir / "run.h5").string();
     opt.threads = threads_now;
+    opt.stop = st.args.stop;
     try {
         if (const std::string why = packing_failure(j.spec.packing_file); !why.empty()) throw std::runtime_error(why);
         const RunSummary s = run_case(j.spec, opt);
+        if (s.interrupted) {  // no summary: not finished, so a rerun runs it again
+            std::lock_guard<std::mutex> lock(st.io);
+            std::fprintf(stderr, "fragkit study:%s %s stopped; a rerun runs it again\n", st.who.c_str(),
+                         j.spec.name.c_str());
+            return TaskResult::Failed;  // not counted in `failed`: nothing went wrong
+        }
         std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";
         std::lock_guard<std::mutex> lock(st.io);
         std::fprintf(stderr, "fragkit study: %s %s: peak %.3f kN at %.3f mm, %s (%.0f s)\n", progress_tag(st).c_str(),
@@ -382,7 +390,7 @@ TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
 
 // Every job, in parallel on this machine.
 void run_jobs(Study& st) {
-    parallel(st.total, st.njobs, st.threads, st.cores,
+    parallel(st.total, st.njobs, st.threads, st.cores, st.args.stop,
              [&](int k, const std::function<int()>& threads_now) { run_job(st, k, threads_now); });
 }
 
@@ -941,6 +949,7 @@ nlohmann::json run_study(const StudyArgs& a) {
         build_packings(st);
         run_jobs(st);
     }
+    if (a.stop && a.stop->load()) throw StudyInterrupted();
 
     Report rep;
     rep.grain_strength = calibration_strength(st.jobs);

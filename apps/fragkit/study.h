@@ -4,7 +4,9 @@
 // Used by `fragkit study` and by the Python module's fragkit.study.
 #pragma once
 
+#include <atomic>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace fragkit::study {
@@ -17,10 +19,20 @@ struct StudyArgs {
     /// a Weibull fit. A case that reads its packing from a file runs once.
     int seeds = 3;
     bool json = false;        ///< (the command line's --json)
+    /// Once set (from another thread), the study stops: the runs going stop as SIGINT stops
+    /// `fragkit run` (history flushed, stop_reason "interrupted") and write no summary, so a
+    /// rerun runs them again; no other packing or run starts, and no report is written.
+    const std::atomic<bool>* stop = nullptr;
+};
+
+/// What run_study throws when `stop` stopped it.
+struct StudyInterrupted : std::runtime_error {
+    StudyInterrupted() : std::runtime_error("the study was stopped; rerun it to finish") {}
 };
 
 /// Runs the study and writes its report; returns results.json's object ("failed" counts the
-/// runs that failed). Throws InputError for a bad folder or case file, before any work.
+/// runs that failed). Throws InputError for a bad folder or case file, before any work, and
+/// StudyInterrupted when `stop` was set.
 nlohmann::json run_study(const StudyArgs& a);
 
 }  // namespace fragkit::study

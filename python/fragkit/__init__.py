@@ -211,7 +211,9 @@ def run(case, out_dir, threads=None, progress=None):
 def study(cases_dir, out_dir, jobs=None, seeds=3):
     """fragkit study: every case in CASES_DIR (once per packing seed) into OUT_DIR, finished
     cases skipped on a rerun; returns results.json's report (cases, findings, weibull, ...).
-    The GIL is released while it runs."""
+    The GIL is released while it runs. Ctrl-C stops it (the runs going are flushed as
+    interrupted, no report is written) and raises KeyboardInterrupt; calling it again
+    finishes what is missing."""
     if seeds < 1 or (jobs is not None and jobs < 1):
         raise Error("study: jobs and seeds must be at least 1")
     return Report(_json.loads(_fragkit.study(_os.fspath(cases_dir), _os.fspath(out_dir), int(jobs or 0), int(seeds))))

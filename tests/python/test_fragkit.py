@@ -232,3 +232,35 @@ def test_ctrl_c_stops_the_run_and_raises_keyboard_interrupt(tmp_path):
     h = fragkit.History(tmp_path / "out" / "run.h5")  # flushed and closed
     assert h.stop_reason == "interrupted" and h.snapshots[-1]["label"] == "end"
     assert h.series["time"][-1] < 0.5 * 0.0015 / 0.0005  # stopped long before its travel cap
+
+
+def test_ctrl_c_stops_a_study_and_the_same_call_finishes_it(tmp_path):
+    # A real SIGINT, sent half a second into the study's one run (a run of about 2.5 s).
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    (cases / "slow.toml").write_text(SMALL.replace('name = "small"', 'name = "slow"').replace("speed = 0.01", "speed = 0.001"))
+    out = tmp_path / "out"
+    run_dir = out / "cases" / "slow"
+
+    def interrupt():
+        while not run_dir.exists():
+            time.sleep(0.01)
+        time.sleep(0.5)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        fragkit.study(cases, out, jobs=1, seeds=1)
+    stopped = time.perf_counter() - t0
+    h = fragkit.History(run_dir / "run.h5")  # flushed and closed
+    assert h.stop_reason == "interrupted" and h.snapshots[-1]["label"] == "end"
+    assert not (run_dir / "summary.json").exists() and not (out / "results.json").exists()
+    # The same call again runs the stopped run to its end and writes the report.
+    t1 = time.perf_counter()
+    report = fragkit.study(cases, out, jobs=1, seeds=1)
+    finished = time.perf_counter() - t1
+    assert report.runs == 1 and report.failed == 0 and report.skipped == 0
+    assert fragkit.History(run_dir / "run.h5").stop_reason == "load_drop"
+    assert stopped < finished, (stopped, finished)  # it did not wait for the run to end
+
