@@ -28,6 +28,7 @@
 #include "reports.h"
 #include "render/render.h"
 #include "render/viewer_page.h"
+#include "solver/checkpoint.h"
 #include "solver/run/run.h"
 
 namespace fragkit::study {
@@ -364,14 +365,44 @@ TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
     fs::create_directories(j.dir);
     RunOptions opt;
     opt.history_path = (j.dir / "run.h5").string();
+    // Checkpoints as `fragkit run` writes them ([output] checkpoint_every; removed when the run
+    // ends, kept when it is stopped): a run killed part way goes on from its last one when the
+    // study is rerun, and its history is bitwise the uninterrupted run's.
+    opt.checkpoint_path = (j.dir / "checkpoint.bin").string();
+    opt.resume = fs::exists(opt.checkpoint_path) && fs::exists(opt.history_path);
     opt.threads = threads_now;
     opt.stop = st.args.stop;
+    auto say = [&](const std::string& what) {
+        std::lock_guard<std::mutex> lock(st.io);
+        std::fprintf(stderr, "fragkit study:%s %s: %s\n", st.who.c_str(), j.spec.name.c_str(), what.c_str());
+    };
     try {
         if (const std::string why = packing_failure(j.spec.packing_file); !why.empty()) throw std::runtime_error(why);
-        const RunSummary s = run_case(j.spec, opt);
-        if (s.interrupted) {  // no summary: not finished, so a rerun runs it again
+        // A damaged checkpoint, one of an older fragkit or of a case file edited since, or a
+        // history that is not its run's: the run starts again instead.
+        auto from_start = [&](const std::exception& e) {
+            say(std::string("cannot go on from its checkpoint (") + e.what() + "); running it from the start");
+            fs::remove(opt.checkpoint_path);
+            opt.resume = false;
+            return run_case(j.spec, opt);
+        };
+        RunSummary s;
+        if (opt.resume) say("going on from its checkpoint");
+        try {
+            s = run_case(j.spec, opt);
+        } catch (const CheckpointError& e) {
+            if (!opt.resume) throw;
+            s = from_start(e);
+        } catch (const HistoryError& e) {
+            if (!opt.resume) throw;
+            s = from_start(e);
+        } catch (const InputError& e) {
+            if (!opt.resume) throw;
+            s = from_start(e);
+        }
+        if (s.interrupted) {  // no summary: not finished, so a rerun goes on with it
             std::lock_guard<std::mutex> lock(st.io);
-            std::fprintf(stderr, "fragkit study:%s %s stopped; a rerun runs it again\n", st.who.c_str(),
+            std::fprintf(stderr, "fragkit study:%s %s stopped; a rerun finishes it\n", st.who.c_str(),
                          j.spec.name.c_str());
             return TaskResult::Failed;  // not counted in `failed`: nothing went wrong
         }

@@ -5,6 +5,7 @@
 set -euo pipefail
 F=$1
 PY=/usr/bin/python3
+HERE=$(cd "$(dirname "$0")" && pwd)
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 mkdir "$T/cases"
@@ -143,4 +144,31 @@ else:
     assert " ~ " in finding and "not resolved with 3 seeds" in finding, finding
 PY
 echo "ok: three seeds give intervals, a Weibull fit and findings that respect them"
-echo "study: 4 passed, 0 failed"
+# A run killed part way goes on from its last checkpoint when the study is rerun, and its
+# history is bitwise the uninterrupted run's; from a damaged checkpoint it starts again.
+mkdir "$T/ck"
+sed 's/speed = 0.01/speed = 0.002/; s/^\[run\]$/[output]\ncheckpoint_every = 1000\n[run]/' \
+    "$T/cases/diametral_plate.toml" > "$T/ck/slow_plate.toml"
+"$F" study "$T/ck" -o "$T/ck_ref" --seeds 1 > /dev/null 2>&1
+killed() {  # the study into $1, SIGKILLed once its run has written a checkpoint
+  "$F" study "$T/ck" -o "$1" --seeds 1 > /dev/null 2>&1 &
+  local job=$!
+  for _ in $(seq 2000); do [ -e "$1/cases/slow_plate/checkpoint.bin" ] && break; sleep 0.005; done
+  kill -KILL "$job"
+  wait "$job" 2> /dev/null || true
+  [ -e "$1/cases/slow_plate/checkpoint.bin" ] && [ ! -e "$1/cases/slow_plate/summary.json" ]
+}
+same_run() { $PY "$HERE/same_history.py" "$T/ck_ref/cases/slow_plate/run.h5" "$1/cases/slow_plate/run.h5" > /dev/null; }
+killed "$T/ck_a"
+"$F" study "$T/ck" -o "$T/ck_a" --seeds 1 > /dev/null 2> "$T/ck_a.err"
+grep -q "slow_plate: going on from its checkpoint" "$T/ck_a.err"
+same_run "$T/ck_a"
+[ ! -e "$T/ck_a/cases/slow_plate/checkpoint.bin" ] && [ -s "$T/ck_a/cases/slow_plate/summary.json" ]
+killed "$T/ck_b"
+head -c 100 "$T/ck_b/cases/slow_plate/checkpoint.bin" > "$T/cut.bin"
+mv "$T/cut.bin" "$T/ck_b/cases/slow_plate/checkpoint.bin"
+"$F" study "$T/ck" -o "$T/ck_b" --seeds 1 > /dev/null 2> "$T/ck_b.err"
+grep -q "slow_plate: cannot go on from its checkpoint (.*); running it from the start" "$T/ck_b.err"
+same_run "$T/ck_b"
+echo "ok: a killed run goes on from its checkpoint, bitwise; a damaged checkpoint starts it again"
+echo "study: 5 passed, 0 failed"

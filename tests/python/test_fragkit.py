@@ -249,18 +249,16 @@ def test_ctrl_c_stops_a_study_and_the_same_call_finishes_it(tmp_path):
         os.kill(os.getpid(), signal.SIGINT)
 
     threading.Thread(target=interrupt).start()
-    t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
         fragkit.study(cases, out, jobs=1, seeds=1)
-    stopped = time.perf_counter() - t0
     h = fragkit.History(run_dir / "run.h5")  # flushed and closed
     assert h.stop_reason == "interrupted" and h.snapshots[-1]["label"] == "end"
     assert not (run_dir / "summary.json").exists() and not (out / "results.json").exists()
     # The same call again runs the stopped run to its end and writes the report.
-    t1 = time.perf_counter()
     report = fragkit.study(cases, out, jobs=1, seeds=1)
-    finished = time.perf_counter() - t1
     assert report.runs == 1 and report.failed == 0 and report.skipped == 0
-    assert fragkit.History(run_dir / "run.h5").stop_reason == "load_drop"
-    assert stopped < finished, (stopped, finished)  # it did not wait for the run to end
+    end = fragkit.History(run_dir / "run.h5")
+    assert end.stop_reason == "load_drop" and (out / "results.json").exists()
+    # The first call stopped when told, long before the run's end.
+    assert h.series["time"][-1] < 0.5 * end.series["time"][-1], (h.series["time"][-1], end.series["time"][-1])
 
