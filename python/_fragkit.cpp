@@ -269,8 +269,8 @@ extern "C" void on_study_signal(int) { g_study_stop = true; }
 
 // Python sees a signal only between bytecodes on its main thread, and a study holds that
 // thread for hours. So while it runs (on the main thread), SIGINT goes to a C handler that
-// stops the study (StudyArgs::stop: the runs going are flushed as interrupted and rerun by
-// the next call); afterwards Python's own handler is put back and the signal raised again for
+// stops the study (StudyArgs::stop: the runs going are flushed as interrupted, and the next
+// call goes on with them); afterwards Python's own handler is put back and the signal raised again for
 // it, so Ctrl-C raises KeyboardInterrupt (or runs the user's handler) once the study has
 // stopped. Rendering stays on the calling thread, where the render context is current.
 std::string study_from_python(const std::string& dir, const std::string& out, int jobs, int seeds) {

@@ -387,23 +387,22 @@ TaskResult run_job(Study& st, int k, const std::function<int()>& threads_now) {
             return run_case(j.spec, opt);
         };
         RunSummary s;
-        if (opt.resume) say("going on from its checkpoint");
-        try {
+        if (opt.resume) {
+            say("going on from its checkpoint");
+            try {
+                s = run_case(j.spec, opt);
+            } catch (const CheckpointError& e) {
+                s = from_start(e);
+            } catch (const HistoryError& e) {
+                s = from_start(e);
+            } catch (const InputError& e) {
+                s = from_start(e);
+            }
+        } else {
             s = run_case(j.spec, opt);
-        } catch (const CheckpointError& e) {
-            if (!opt.resume) throw;
-            s = from_start(e);
-        } catch (const HistoryError& e) {
-            if (!opt.resume) throw;
-            s = from_start(e);
-        } catch (const InputError& e) {
-            if (!opt.resume) throw;
-            s = from_start(e);
         }
         if (s.interrupted) {  // no summary: not finished, so a rerun goes on with it
-            std::lock_guard<std::mutex> lock(st.io);
-            std::fprintf(stderr, "fragkit study:%s %s stopped; a rerun finishes it\n", st.who.c_str(),
-                         j.spec.name.c_str());
+            say("stopped; a rerun finishes it");
             return TaskResult::Failed;  // not counted in `failed`: nothing went wrong
         }
         std::ofstream(j.dir / "summary.json") << reports::summary_json(s, opt.history_path).dump(2) << "\n";

@@ -21,7 +21,8 @@ struct StudyArgs {
     bool json = false;        ///< (the command line's --json)
     /// Once set (from another thread), the study stops: the runs going stop as SIGINT stops
     /// `fragkit run` (history flushed, stop_reason "interrupted") and write no summary, so a
-    /// rerun runs them again; no other packing or run starts, and no report is written.
+    /// rerun goes on with them from their checkpoints; no other packing or run starts, and no
+    /// report is written.
     const std::atomic<bool>* stop = nullptr;
 };
 
